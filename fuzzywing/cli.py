@@ -1,0 +1,70 @@
+"""The ``fuzzywing`` command line.
+
+Each subcommand lives in its own module of :mod:`fuzzywing.commands` and registers itself there
+(a module defines ``register(subparsers)``, which adds a parser whose ``func`` default runs the
+command and returns an exit code). Errors of ours (:class:`~fuzzywing.exceptions.FuzzyWingError`)
+print one line and exit with code 2; ``-v`` shows the traceback as well.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import logging
+import pkgutil
+import sys
+import traceback
+from collections.abc import Sequence
+
+from fuzzywing._version import __version__
+from fuzzywing.exceptions import FuzzyWingError
+
+__all__ = ["build_parser", "main"]
+
+EXIT_USAGE = 2  # argparse's own code for bad usage; we use it for bad input too
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The top-level parser with every subcommand of :mod:`fuzzywing.commands`."""
+    parser = argparse.ArgumentParser(
+        prog="fuzzywing",
+        description="Supersonic wing flutter optimization with deterministic, probabilistic and "
+                    "fuzzy/interval data (the paper's Examples 1 and 2 are built in).",
+        epilog="Run 'fuzzywing COMMAND --help' for the options of a command.")
+    parser.add_argument("--version", action="version", version=f"fuzzywing {__version__}")
+    parser.add_argument("-v", "--verbose", action="count", default=0,
+                        help="more output: log messages, and tracebacks on errors")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    import fuzzywing.commands as commands
+
+    for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
+        if info.name.startswith("_"):
+            continue
+        module = importlib.import_module(f"fuzzywing.commands.{info.name}")
+        module.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the CLI; returns the exit code (0 success, 2 bad input, 1 other failure)."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.WARNING - 10 * min(args.verbose, 2),
+                        format="%(levelname)s %(name)s: %(message)s")
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return EXIT_USAGE
+    try:
+        return int(args.func(args) or 0)
+    except FuzzyWingError as exc:
+        if args.verbose:
+            traceback.print_exc()
+        print(f"fuzzywing: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print("fuzzywing: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
