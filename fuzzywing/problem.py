@@ -339,7 +339,7 @@ class _Loader:
             raise self.error(key, f"expected a non-negative value, found {text!r}")
         if spec.upper is not None and value > spec.upper:
             raise self.error(key, f"expected a value <= {spec.upper:g}, found {text!r}")
-        unit = f"{q.units}" if str(q.units) != "dimensionless" else ""
+        unit = f"{q.units:~}" if str(q.units) != "dimensionless" else ""
         return value, unit
 
     def section_quantities(self, section: str, specs: Mapping[str, QuantitySpec],
@@ -488,7 +488,7 @@ class _Loader:
             variables.append(DesignVariable(
                 name=name, symbol=str(entry.get("symbol", name)),
                 description=str(entry.get("description", "")), initial=vals["initial"],
-                lower=vals["lower"], upper=vals["upper"], tolerance=tol, unit=f"{q0.units}"))
+                lower=vals["lower"], upper=vals["upper"], tolerance=tol, unit=f"{q0.units:~}"))
         return DesignSpace(tuple(variables))
 
     def _design_q(self, key: str, text: Any) -> pint.Quantity:

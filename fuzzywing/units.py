@@ -7,6 +7,7 @@ convert back to the paper's units with :func:`from_si`.
 
 from __future__ import annotations
 
+import re
 from functools import lru_cache
 
 import numpy as np
@@ -15,6 +16,7 @@ import pint
 __all__ = ["G0", "from_si", "parse_quantity", "si_unit_of", "to_si", "ureg"]
 
 ureg = pint.UnitRegistry()
+_NUMBER_FIRST = re.compile(r"^\s*[-+]?(\d|\.\d|nan\b|inf\b)", re.IGNORECASE)
 """The package's single unit registry (mixing registries is an error in pint)."""
 
 #: Standard acceleration of gravity [m/s^2] (CGPM 1901; ISO 80000-3). The paper's g.
@@ -32,6 +34,9 @@ def parse_quantity(text: str) -> pint.Quantity:
     """
     if not isinstance(text, str):
         raise ValueError(f"expected a quantity string such as '1.6 ft', found {text!r}")
+    if not _NUMBER_FIRST.match(text):
+        raise ValueError(f"cannot parse {text!r} as a quantity: it must start with a number, "
+                         f"e.g. '1.6 ft'")
     try:
         q = ureg.Quantity(text.strip())
     except Exception as exc:  # pint raises several unrelated types for bad strings
