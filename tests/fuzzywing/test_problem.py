@@ -89,7 +89,7 @@ def test_uncertainty_declarations():
     assert dist.mean() == pytest.approx(e.value)
     assert dist.std() == pytest.approx(0.02 * e.value)
     rho = p.params["flight.density"]
-    assert rho.fuzzy.kind == "interval" and rho.fuzzy.cut(1.0) == rho.fuzzy.cut(0.0)
+    assert rho.fuzzy.kind == "triangular" and rho.fuzzy.cut(1.0) == (rho.value, rho.value)
     u = rho.distribution.frozen()
     assert u.std() == pytest.approx(0.0115 * rho.value, rel=1e-12)
     # a quantity not listed gets the documented default (triangular 1 %, normal 1 %)
@@ -185,8 +185,8 @@ BAD_CASES = [
      r"\[options\.flutter_modes\]: expected int"),
     ("unknown model", 'model = "beam"', 'model = "bem"',
      r"\[problem\.model\]: unknown structural model 'bem' \(did you mean 'beam'\?\)"),
-    ("bad fuzzy kind", 'fuzzy = { kind = "interval", relative = 0.02 }',
-     'fuzzy = { kind = "gaussian", relative = 0.02 }',
+    ("bad fuzzy kind", 'fuzzy = { kind = "triangular", relative = 0.02 }, distribution = { kind = "uniform"',
+     'fuzzy = { kind = "gaussian", relative = 0.02 }, distribution = { kind = "uniform"',
      r"\[uncertainty\.quantities\.flight\.density\.fuzzy\.kind\]: expected one of"),
     ("negative cov", 'default_distribution = { kind = "normal", cov = 0.01 }',
      'default_distribution = { kind = "normal", cov = -0.01 }',
@@ -231,3 +231,20 @@ def test_missing_file_suggests_builtin(tmp_path):
 def test_error_hierarchy():
     assert issubclass(ProblemFileError, fuzzywing.FuzzyWingError)
     assert issubclass(fuzzywing.DomainError, fuzzywing.FuzzyWingError)
+
+
+def test_interval_and_absolute_spreads(tmp_path):
+    path = _edit(tmp_path, '"material.density" = { fuzzy = { kind = "triangular", relative = 0.01 }',
+                 '"material.density" = { fuzzy = { kind = "interval", absolute = "0.1 slug/ft**3" }')
+    p = load_problem(path)
+    f = p.params["material.density"].fuzzy
+    half = 0.1 * LBF / FT / FT**3  # 0.1 slug/ft^3 in kg/m^3
+    assert f.kind == "interval"
+    assert f.cut(1.0) == f.cut(0.0)
+    assert f.upper - f.lower == pytest.approx(2 * half, rel=1e-12)
+
+
+def test_alpha_outside_unit_interval():
+    f = load_problem("example1").params["material.density"].fuzzy
+    with pytest.raises(ValueError, match="alpha"):
+        f.cut(1.5)
