@@ -1,0 +1,335 @@
+"""Sequential quadratic programming with QP subproblems solved through qpsolvers.
+
+Each iteration solves the QP of the Lagrangian's quadratic model (Powell-damped BFGS by default)
+and the constraints' linearisation, with the box on the variables carried into the QP so no
+trial point ever leaves it. Steps are globalised by a backtracking line search on the l1 exact
+penalty (merit) function with Powell's penalty-weight update (Powell 1978), a second-order
+correction at rejected unit steps (Fletcher 1982; Nocedal & Wright, 2nd ed., Sec. 18.3), and an
+elastic QP (Gill, Murray & Saunders 2005, SNOPT) when the linearisation is inconsistent.
+Termination uses the scaled KKT residual at the current point with the QP's multipliers.
+"""
+
+from __future__ import annotations
+
+import inspect
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.optimize import OptimizeResult
+
+from .hessian import DampedBFGS, convexify
+from .problem import NLP
+from .qp import QP, QPResult, elastic_qp, get_qp_solver, solve_qp
+from .result import STATUS_MESSAGES, OptimResult
+
+Array = NDArray[np.float64]
+
+#: Armijo sufficient-decrease fraction of the merit line search (Nocedal & Wright, Eq. 18.28
+#: with eta = 1e-4, the usual choice).
+ARMIJO = 1e-4
+#: Smallest step length before the line search gives up.
+MIN_STEP = 1e-10
+
+
+@dataclass
+class SQPOptions:
+    """Options of ``method="sqp"`` (see :func:`optim.minimize`)."""
+
+    maxiter: int = 200
+    tol: float = 1e-6
+    ctol: float = 1e-8
+    qp_solver: str = "osqp"
+    hessian: str | Callable[..., Any] = "bfgs"
+    finite_diff: str = "forward"
+    soc: bool = True
+    maxls: int = 30
+    elastic_penalty: float = 100.0
+    max_elastic_penalty: float = 1e10
+    disp: bool = False
+
+    def check(self) -> None:
+        """Raise ``ValueError`` on out-of-range values."""
+        if int(self.maxiter) < 1:
+            raise ValueError(f"maxiter must be >= 1, got {self.maxiter}")
+        for name in ("tol", "ctol", "elastic_penalty", "max_elastic_penalty"):
+            if not float(getattr(self, name)) > 0.0:
+                raise ValueError(f"{name} must be > 0, got {getattr(self, name)}")
+        if not (self.hessian == "bfgs" or callable(self.hessian)):
+            raise ValueError(f"hessian must be 'bfgs' or a callable, got {self.hessian!r}")
+        get_qp_solver(self.qp_solver)  # unknown names raise, listing the available ones
+
+
+def _viol_terms(ce: Array, ci: Array) -> tuple[Array, Array]:
+    return np.abs(ce), np.maximum(-ci, 0.0)
+
+
+def _callback_wants_result(callback: Callable[..., Any]) -> bool:
+    try:
+        params = inspect.signature(callback).parameters
+    except (TypeError, ValueError):
+        return False
+    return "intermediate_result" in params
+
+
+class _Hessian:
+    """Either the damped BFGS approximation or a convexified user Hessian."""
+
+    def __init__(self, nlp: NLP, spec: str | Callable[..., Any]) -> None:
+        self.nlp = nlp
+        self.bfgs = DampedBFGS(nlp.n) if spec == "bfgs" else None
+        self.user = None if spec == "bfgs" else spec
+        self._two_args = False
+        if self.user is not None:
+            try:
+                self._two_args = len(inspect.signature(self.user).parameters) >= 2
+            except (TypeError, ValueError):
+                self._two_args = False
+
+    def matrix(self, x: Array, lam_e: Array, lam_i: Array) -> Array:
+        if self.bfgs is not None:
+            return self.bfgs.B
+        assert self.user is not None
+        if self._two_args:
+            H = self.user(x, self.nlp.split_multipliers(lam_e, lam_i))
+        else:
+            H = self.user(x)
+        H = np.asarray(H.toarray() if hasattr(H, "toarray") else H, dtype=float)
+        return convexify(H.reshape(self.nlp.n, self.nlp.n))
+
+
+def minimize_sqp(nlp: NLP, opts: SQPOptions,
+                 callback: Callable[..., Any] | None = None) -> OptimResult:
+    """Run SQP on a normalised problem. See :func:`optim.minimize` for the user interface."""
+    n, me, mi = nlp.n, nlp.m_eq, nlp.m_in
+    lb, ub = nlp.lb, nlp.ub
+    x = nlp.x0.copy()
+    f = nlp.f(x)
+    raw = nlp.raw(x)
+    ce, ci = nlp.cons(x, raw)
+    nlp.check_start(f, ce, ci)
+    g = nlp.grad(x, f)
+    JE, JI = nlp.cons_jac(x, raw)
+    hess = _Hessian(nlp, opts.hessian)
+    nu_e, nu_i = np.zeros(me), np.zeros(mi)
+    lam_e, lam_i, mu = np.zeros(me), np.zeros(mi), np.zeros(n)
+    rho = float(opts.elastic_penalty) * max(1.0, float(np.max(np.abs(g))))
+    rho_max = float(opts.max_elastic_penalty) * max(1.0, float(np.max(np.abs(g))))
+    history: list[dict[str, Any]] = []
+    status = 1
+    nit = 0
+    stat = comp = np.inf
+    wants_result = callback is not None and _callback_wants_result(callback)
+    ls_resets = 0
+    alpha = 0.0
+    merit = np.nan
+    nonlinear_cons = not nlp.all_linear
+
+    while True:
+        B = hess.matrix(x, lam_e, lam_i)
+        qp = QP(B, g, JE, -ce, JI, -ci, lb - x, ub - x)
+        res, log = solve_qp(qp, opts.qp_solver)
+        elastic = False
+        infeasible_point = False
+        if not res.ok:
+            # inconsistent linearisation (or a QP the back-ends cannot settle): elastic mode
+            elastic = True
+            res, rho, infeasible_point, elog = _elastic_step(qp, opts.qp_solver, rho, rho_max)
+            log += elog
+        viol = NLP.violation(ce, ci)
+        if res.ok:
+            assert res.d is not None
+            d = res.d
+            lam_e, lam_i, mu = res.lam_eq, res.lam_in, res.mu
+            stat, comp = _kkt(x, g, JE, JI, ci, lam_e, lam_i, mu, lb, ub)
+        else:
+            d = np.zeros(n)
+        row = {"nit": nit, "fun": f, "maxcv": viol, "stationarity": stat,
+               "complementarity": comp, "step_length": alpha, "step_norm": float(
+                   np.max(np.abs(d), initial=0.0)), "merit": merit,
+               "qp_status": res.status, "qp_solver": res.solver, "qp_log": ";".join(log),
+               "elastic": elastic, "nfev": nlp.nfev}
+        history.append(row)
+        if opts.disp:
+            print(f"{nit:4d} f={f: .10e} maxcv={viol:.2e} kkt={stat:.2e} "
+                  f"alpha={alpha:.2e} qp={res.status}")
+        if not res.ok:
+            status = 4
+            break
+        if viol <= opts.ctol and stat <= opts.tol and comp <= opts.tol:
+            status = 0
+            break
+        if infeasible_point and viol > opts.ctol:
+            status = 2
+            break
+        if nit >= opts.maxiter:
+            status = 1
+            break
+
+        # ---- penalty weights (Powell 1978): nu >= |lambda|, allowed to relax slowly
+        ae, ai = np.abs(lam_e), np.abs(lam_i)
+        nu_e = np.maximum(ae, 0.5 * (nu_e + ae))
+        nu_i = np.maximum(ai, 0.5 * (nu_i + ai))
+        ve, vi = _viol_terms(ce, ci)
+        le, li = _viol_terms(ce + JE @ d, ci + JI @ d)
+        gd = float(g @ d)
+        dBd = float(d @ B @ d)
+        D = gd + float(nu_e @ (le - ve) + nu_i @ (li - vi))
+        if D > -0.5 * dBd * 1e-3:
+            # not a clear descent direction for this weighting: raise the weights until the
+            # model predicts a decrease (Nocedal & Wright Eq. 18.36 with sigma = 1, rho = 0.5)
+            red = float(np.sum(ve - le) + np.sum(vi - li))
+            if red > 0.0:
+                bump = (gd + 0.5 * dBd) / (0.5 * red)
+                nu_e = np.maximum(nu_e, bump)
+                nu_i = np.maximum(nu_i, bump)
+                D = gd + float(nu_e @ (le - ve) + nu_i @ (li - vi))
+        phi0 = f + float(nu_e @ ve + nu_i @ vi)
+
+        ls = _line_search(nlp, x, d, f, phi0, D, nu_e, nu_i, qp, JE, JI, opts,
+                          nonlinear_cons and opts.soc)
+        if ls is None:
+            if hess.bfgs is not None and hess.bfgs.updates > 0 and ls_resets < 3:
+                # a stale quasi-Newton matrix is the usual culprit: restart it once more
+                hess.bfgs.reset()
+                ls_resets += 1
+                continue
+            status = 3
+            break
+        alpha, x_new, f_new, raw_new, soc_used = ls
+        ce_new, ci_new = nlp.cons(x_new, raw_new)
+        merit = f_new + float(nu_e @ np.abs(ce_new) + nu_i @ np.maximum(-ci_new, 0.0))
+        g_new = nlp.grad(x_new, f_new)
+        JE_new, JI_new = nlp.cons_jac(x_new, raw_new)
+        if hess.bfgs is not None:
+            s = x_new - x
+            y = (g_new - JE_new.T @ lam_e - JI_new.T @ lam_i) - (g - JE.T @ lam_e - JI.T @ lam_i)
+            hess.bfgs.update(s, y)
+        history[-1]["soc"] = soc_used
+        x, f, ce, ci, g, JE, JI = x_new, f_new, ce_new, ci_new, g_new, JE_new, JI_new
+        nit += 1
+        if callback is not None:
+            try:
+                if wants_result:
+                    callback(intermediate_result=OptimizeResult(x=x.copy(), fun=f))
+                else:
+                    callback(x.copy())
+            except StopIteration:
+                status = 5
+                history.append({"nit": nit, "fun": f, "maxcv": NLP.violation(ce, ci),
+                                "nfev": nlp.nfev})
+                break
+
+    viol = NLP.violation(ce, ci)
+    message = STATUS_MESSAGES[status]
+    if status == 1 and viol > opts.ctol:
+        message += f" The last iterate violates the constraints by {viol:.3g}."
+    if status == 4 and history:
+        message += f" Attempts: {history[-1].get('qp_log', '')}."
+    lam_blocks = nlp.split_multipliers(lam_e, lam_i)
+    return OptimResult(
+        x=x, fun=f, jac=g, success=status == 0, status=status, message=message, nit=nit,
+        nfev=nlp.nfev, njev=nlp.njev, ncev=nlp.ncev, maxcv=viol,
+        multipliers={"eq": lam_e, "ineq": lam_i, "lower": np.maximum(mu, 0.0),
+                     "upper": np.maximum(-mu, 0.0), "constraints": lam_blocks},
+        kkt={"stationarity": stat, "complementarity": comp},
+        method="sqp", qp_solver=opts.qp_solver, history=history,
+    )
+
+
+def _kkt(x: Array, g: Array, JE: Array, JI: Array, ci: Array, lam_e: Array, lam_i: Array,
+         mu: Array, lb: Array, ub: Array) -> tuple[float, float]:
+    """Scaled stationarity and complementarity residuals at ``x``.
+
+    Both are divided by the largest of 1, ``|grad f|`` and every ``|lambda_i grad c_i|``, so a
+    badly scaled objective or constraint does not make the test meaningless.
+    """
+    terms = [1.0, float(np.max(np.abs(g)))]
+    if lam_e.size:
+        terms.append(float(np.max(np.abs(lam_e[:, None] * JE))))
+    if lam_i.size:
+        terms.append(float(np.max(np.abs(lam_i[:, None] * JI))))
+    scale = max(terms)
+    r = g - JE.T @ lam_e - JI.T @ lam_i - mu
+    stat = float(np.max(np.abs(r))) / scale
+    comp = 0.0
+    if lam_i.size:
+        comp = float(np.max(np.abs(lam_i * ci)))
+    dist = np.where(mu > 0.0, x - lb, ub - x)
+    act = mu != 0.0
+    if np.any(act):
+        comp = max(comp, float(np.max(np.abs(mu[act]) * dist[act])))
+    return stat, comp / scale
+
+
+def _elastic_step(qp: QP, solver: str, rho: float, rho_max: float
+                  ) -> tuple[QPResult, float, bool, list[str]]:
+    """Solve the elastic QP, raising the slack penalty until the violation is reduced.
+
+    Returns the QP answer restricted to ``d`` (multipliers of the original rows), the penalty
+    used, whether the point looks like a stationary point of the violation (no first-order
+    reduction even at the largest penalty), and a log.
+    """
+    n = qp.n
+    log: list[str] = []
+    v0 = float(np.sum(np.abs(qp.b_eq)) + np.sum(np.maximum(qp.b_in, 0.0)))
+    while True:
+        eqp, me, mi = elastic_qp(qp, rho)
+        res, elog = solve_qp(eqp, solver)
+        log += [f"elastic(rho={rho:.1e}):" + s for s in elog]
+        if not res.ok:
+            return res, rho, False, log
+        assert res.d is not None
+        d = res.d[:n]
+        v1 = float(np.sum(np.abs(qp.A_eq @ d - qp.b_eq))
+                   + np.sum(np.maximum(qp.b_in - qp.A_in @ d, 0.0)))
+        reduced = v0 - v1 >= 0.1 * v0
+        if reduced or rho >= rho_max:
+            stuck = (not reduced) and v0 - v1 <= 1e-6 * max(v0, 1.0)
+            out = QPResult(True, "elastic", res.solver, d, res.lam_eq, res.lam_in,
+                           res.mu[:n], res.primal_residual, res.dual_residual)
+            return out, rho, stuck, log
+        rho = min(10.0 * rho, rho_max)
+
+
+def _line_search(nlp: NLP, x: Array, d: Array, f: float, phi0: float, D: float,
+                 nu_e: Array, nu_i: Array, qp: QP, JE: Array, JI: Array, opts: SQPOptions,
+                 use_soc: bool) -> tuple[float, Array, float, list[Array], bool] | None:
+    """Backtracking on the l1 merit function with one second-order correction."""
+    lb, ub = nlp.lb, nlp.ub
+
+    def merit_at(z: Array) -> tuple[float, float, list[Array]]:
+        fz = nlp.f(z)
+        rz = nlp.raw(z)
+        if not np.isfinite(fz) or any(not np.all(np.isfinite(r)) for r in rz):
+            return np.inf, fz, rz
+        cez, ciz = nlp.cons(z, rz)
+        return fz + float(nu_e @ np.abs(cez) + nu_i @ np.maximum(-ciz, 0.0)), fz, rz
+
+    alpha = 1.0
+    for k in range(opts.maxls):
+        # clipping only removes rounding: x + alpha d is inside the box by convexity
+        xt = np.clip(x + alpha * d, lb, ub)
+        phit, ft, rt = merit_at(xt)
+        if phit <= phi0 + ARMIJO * alpha * D:
+            return alpha, xt, ft, rt, False
+        if k == 0 and use_soc and np.isfinite(phit):
+            cet, cit = nlp.cons(xt, rt)
+            soc_qp = QP(qp.H, qp.g, JE, -(cet - JE @ d), JI, -(cit - JI @ d), qp.lb, qp.ub)
+            sres, _ = solve_qp(soc_qp, opts.qp_solver)
+            if sres.ok and sres.d is not None:
+                xs = np.clip(x + sres.d, lb, ub)
+                phis, fs, rs = merit_at(xs)
+                if phis <= phi0 + ARMIJO * D:
+                    return 1.0, xs, fs, rs, True
+        if not np.isfinite(phit):
+            alpha *= 0.25  # NaN/inf: step back hard, no interpolation possible
+        else:
+            denom = 2.0 * (phit - phi0 - alpha * D)
+            a_q = -D * alpha * alpha / denom if denom > 0.0 else 0.5 * alpha
+            alpha = min(0.5 * alpha, max(0.1 * alpha, a_q))
+        if alpha < MIN_STEP:
+            break
+    return None
