@@ -7,6 +7,7 @@ with the :mod:`uncertainty` modes and the :mod:`optim` optimizers.
 
 from fuzzywing._version import __version__
 from fuzzywing.exceptions import DomainError, FuzzyWingError, ProblemFileError, UnknownNameError
+from fuzzywing.kernel import Response, analyze
 from fuzzywing.problem import Problem, builtin_problems, load_problem
 
 __all__ = [
@@ -14,8 +15,10 @@ __all__ = [
     "FuzzyWingError",
     "Problem",
     "ProblemFileError",
+    "Response",
     "UnknownNameError",
     "__version__",
+    "analyze",
     "builtin_problems",
     "load_problem",
 ]

@@ -1,0 +1,431 @@
+r"""Supersonic flutter from the eigenvalues of the piston-theory aeroelastic state matrix.
+
+Piston theory is quasi-steady, so in ``n`` modal coordinates (mass-normalized modes, natural
+frequencies ``omega_i``, modal damping ratio ``zeta``) the aeroelastic system at fixed air data
+(``rho``, ``a``; ``U = M a``) is
+
+.. math:: \ddot q + (D_s + D_a(M)) \dot q + (K_s + K_a(M)) q = 0, \quad
+          K_s = \mathrm{diag}(\omega_i^2), \; D_s = \mathrm{diag}(2 \zeta \omega_i),
+
+with ``K_a``, ``D_a`` polynomials in ``M`` (:class:`fuzzywing.aero.piston.PistonMatrices`). No
+reduced-frequency iteration is needed (contrast the paper's double iterative p-k-like scheme).
+The flutter Mach number is the lowest ``M`` at which an eigenvalue of the state matrix
+``A(M) = [[0, I], [-K, -D]]`` crosses into the right half plane.
+
+Search (vectorized over the batch): starting from a stable ``M_min`` (checked by the eigenvalues),
+a uniform Mach grid up to the search limit brackets the first loss of stability, then the
+Illinois variant of regula falsi refines it. Along a continuous path from a stable point an
+eigenvalue can only leave the left half plane through ``0`` (divergence: ``det K(M) = 0``) or
+through ``+-i omega`` (flutter), where the last Hurwitz determinant ``Delta_{N-1}`` of the
+characteristic polynomial vanishes (Orlando's formula: ``Delta_{N-1}`` is, up to sign, the
+product of ``lambda_i + lambda_j`` over ``i < j``; Gantmacher, *Theory of Matrices* II, Ch. XV).
+Both are smooth in ``M`` and cheap to evaluate for thousands of 8x8 systems, so they are the
+bracketing and root-finding functions (``method="hurwitz"``); ``method="eig"`` uses the largest
+real part of the eigenvalues instead, as a cross-check. At the root the eigenvalues give the
+flutter frequency and the eigenvector the participating (coalescing) modes;
+:func:`track_modes` follows the branches across ``M`` by eigenvector correlation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.optimize
+
+from fuzzywing.aero.piston import PistonMatrices, generalized_matrices
+from fuzzywing.analysis.registry import AnalysisContext, register_analysis
+from fuzzywing.atmosphere import air_data
+from fuzzywing.exceptions import DomainError
+from fuzzywing.structure.base import ModalResult, StructuralModel
+
+__all__ = [
+    "AeroelasticSystem",
+    "FlutterResult",
+    "divergence_mach",
+    "find_flutter",
+    "track_modes",
+]
+
+#: Kinds of instability reported in :attr:`FlutterResult.kind`.
+NONE, FLUTTER, DIVERGENCE = 0, 1, 2
+
+
+@dataclass(frozen=True)
+class AeroelasticSystem:
+    """The modal aeroelastic system of a batch at fixed air data.
+
+    Attributes
+    ----------
+    omega : numpy.ndarray, shape (B, n)
+        Natural frequencies of the retained modes [rad/s].
+    piston : PistonMatrices
+        Generalized piston-theory matrices of the retained modes.
+    rho, a : numpy.ndarray, shape (B,)
+        Air density [kg/m^3] and speed of sound [m/s] of the flight altitude.
+    damping_ratio : numpy.ndarray, shape (B,)
+        Modal structural damping ratio ``zeta`` [-].
+
+    """
+
+    omega: np.ndarray
+    piston: PistonMatrices
+    rho: np.ndarray
+    a: np.ndarray
+    damping_ratio: np.ndarray
+
+    @classmethod
+    def from_model(cls, model: StructuralModel, modal: ModalResult, rho: np.ndarray,
+                   a: np.ndarray, *, order: int = 2, gamma: np.ndarray | float = 1.4,
+                   damping_ratio: np.ndarray | float = 0.0) -> AeroelasticSystem:
+        """Project piston theory of ``order`` on the modes ``modal`` of ``model``."""
+        w, wx = model.point_displacement(modal.shapes)
+        piston = generalized_matrices(model.surface, w, wx, order, gamma)
+        b = model.batch
+        zeta = np.broadcast_to(np.asarray(damping_ratio, float), (b,)).copy()
+        if np.any(~np.isfinite(zeta) | (zeta < 0)):
+            raise DomainError("structural damping ratio must be finite and >= 0",
+                              quantity="structural_damping")
+        return cls(modal.omega, piston, np.broadcast_to(rho, (b,)).astype(float),
+                   np.broadcast_to(a, (b,)).astype(float), zeta)
+
+    @property
+    def batch(self) -> int:
+        """Number of samples ``B``."""
+        return int(self.omega.shape[0])
+
+    @property
+    def n_modes(self) -> int:
+        """Number of retained modes ``n``."""
+        return int(self.omega.shape[1])
+
+    def take(self, index: np.ndarray) -> AeroelasticSystem:
+        """Return the sub-batch ``index``."""
+        p = PistonMatrices(self.piston.stiffness_terms[index], self.piston.damping_terms[index])
+        return AeroelasticSystem(self.omega[index], p, self.rho[index], self.a[index],
+                                 self.damping_ratio[index])
+
+    def stiffness(self, mach: np.ndarray | float) -> np.ndarray:
+        """``K_s + K_a(M)``, shape (B, n, n) [1/s^2]."""
+        k = self.piston.stiffness(mach, self.rho, self.a)
+        idx = np.arange(self.n_modes)
+        k[:, idx, idx] += self.omega**2
+        return k
+
+    def damping(self, mach: np.ndarray | float) -> np.ndarray:
+        """``D_s + D_a(M)``, shape (B, n, n) [1/s]."""
+        d = self.piston.damping(mach, self.rho, self.a)
+        idx = np.arange(self.n_modes)
+        d[:, idx, idx] += 2.0 * self.damping_ratio[:, None] * self.omega
+        return d
+
+    def state_matrix(self, mach: np.ndarray | float, time_scale: np.ndarray | None = None
+                     ) -> np.ndarray:
+        """State matrix ``[[0, I], [-K, -D]]`` (B, 2n, 2n) [1/s].
+
+        With ``time_scale`` ``s`` (B,) [rad/s] it is that of the time ``s t``: eigenvalues
+        ``lambda / s`` (well-scaled coefficients for the Hurwitz test).
+        """
+        n = self.n_modes
+        s = np.ones(self.batch) if time_scale is None else time_scale
+        out = np.zeros((self.batch, 2 * n, 2 * n))
+        out[:, :n, n:] = np.eye(n)
+        out[:, n:, :n] = -self.stiffness(mach) / (s**2)[:, None, None]
+        out[:, n:, n:] = -self.damping(mach) / s[:, None, None]
+        return out
+
+    def eigenvalues(self, mach: np.ndarray | float) -> np.ndarray:
+        """Eigenvalues of the state matrix, (B, 2n) complex [1/s]."""
+        return np.linalg.eigvals(self.state_matrix(mach))
+
+
+@dataclass(frozen=True)
+class FlutterResult:
+    """Result of a flutter search; arrays (B,) unless noted.
+
+    Attributes
+    ----------
+    mach : numpy.ndarray
+        Flutter (or divergence) Mach number; the search limit where none was found [-].
+    frequency : numpy.ndarray
+        Flutter frequency ``|Im lambda|`` at the crossing [rad/s]; 0 for divergence, NaN when
+        no instability was found.
+    found : numpy.ndarray of bool
+        An instability was found below the search limit.
+    kind : numpy.ndarray of int
+        ``0`` none, ``1`` flutter, ``2`` divergence.
+    modes : numpy.ndarray of int, shape (B, 2)
+        The two modes (0-based) with the largest participation in the critical eigenvector,
+        ascending: the coalescing pair; ``-1`` when none was found.
+    participation : numpy.ndarray, shape (B, n)
+        ``|q_i|`` of the critical eigenvector normalized to a largest entry of 1.
+    unstable_at_start : numpy.ndarray of bool
+        The system is already unstable at the lowest Mach number of the search.
+    nfev : int
+        Batched evaluations of the stability function.
+    mach_limit : float
+        The search limit.
+
+    """
+
+    mach: np.ndarray
+    frequency: np.ndarray
+    found: np.ndarray
+    kind: np.ndarray
+    modes: np.ndarray
+    participation: np.ndarray
+    unstable_at_start: np.ndarray
+    nfev: int
+    mach_limit: float
+
+
+def _charpoly(a: np.ndarray) -> np.ndarray:
+    """Characteristic polynomial coefficients (B, N+1), leading 1 (Faddeev-LeVerrier)."""
+    b, n, _ = a.shape
+    eye = np.eye(n)
+    m = np.broadcast_to(eye, a.shape)
+    coeffs = np.empty((b, n + 1))
+    coeffs[:, 0] = 1.0
+    for k in range(1, n + 1):
+        am = np.matmul(a, m)
+        ck = -np.trace(am, axis1=1, axis2=2) / k
+        coeffs[:, k] = ck
+        m = am + ck[:, None, None] * eye
+    return coeffs
+
+
+def _hurwitz_last(coeffs: np.ndarray) -> np.ndarray:
+    """Return the Hurwitz determinant ``Delta_{N-1}`` of polynomials with coefficients (B, N+1)."""
+    b, n1 = coeffs.shape
+    n = n1 - 1
+    h = np.zeros((b, n - 1, n - 1))
+    for i in range(n - 1):
+        for j in range(n - 1):
+            k = 2 * j - i + 1
+            if 0 <= k <= n:
+                h[:, i, j] = coeffs[:, k]
+    return np.linalg.det(h)
+
+
+def _margins(system: AeroelasticSystem, mach: np.ndarray | float, method: str
+             ) -> tuple[np.ndarray, np.ndarray]:
+    """Flutter and divergence margins (B,): both > 0 while stable (near the start path)."""
+    scale = system.omega[:, 0]
+    k = system.stiffness(mach) / (scale**2)[:, None, None]
+    div = np.linalg.det(k)
+    if method == "hurwitz":
+        a = system.state_matrix(mach, scale)
+        return _hurwitz_last(_charpoly(a)), div
+    if method == "eig":
+        lam = np.linalg.eigvals(system.state_matrix(mach, scale))
+        return -lam.real.max(axis=1), div
+    raise DomainError(f"unknown flutter method {method!r}; available: eig, hurwitz",
+                      quantity="method")
+
+
+def _illinois(func, lo: np.ndarray, hi: np.ndarray, flo: np.ndarray, fhi: np.ndarray,  # noqa: ANN001
+              xtol: float, maxiter: int) -> tuple[np.ndarray, int]:
+    """Vectorized Illinois regula falsi for roots bracketed by ``flo > 0 >= fhi``."""
+    lo, hi, flo, fhi = lo.copy(), hi.copy(), flo.copy(), fhi.copy()
+    side = np.zeros(lo.shape, int)
+    nfev = 0
+    for _ in range(maxiter):
+        x = hi - fhi * (hi - lo) / (fhi - flo)
+        x = np.where(np.isfinite(x) & (x > lo) & (x < hi), x, 0.5 * (lo + hi))
+        fx = func(x)
+        nfev += 1
+        pos = fx > 0
+        # root in (x, hi] when f(x) > 0, else in [lo, x]
+        lo = np.where(pos, x, lo)
+        hi = np.where(pos, hi, x)
+        flo_new = np.where(pos, fx, flo)
+        fhi_new = np.where(pos, fhi, fx)
+        # Illinois: halve the stale end point's value when the same end stays twice
+        fhi_new = np.where(pos & (side == 1), 0.5 * fhi_new, fhi_new)
+        flo_new = np.where(~pos & (side == -1), 0.5 * flo_new, flo_new)
+        side = np.where(pos, 1, -1)
+        flo, fhi = flo_new, fhi_new
+        if np.all(hi - lo <= xtol * np.maximum(1.0, hi)):
+            break
+    return 0.5 * (lo + hi), nfev
+
+
+def _first_crossing(system: AeroelasticSystem, grid: np.ndarray, method: str, which: str
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+    """Grid scan: for each sample the first interval where a margin changes sign."""
+    b = system.batch
+    lo = np.full(b, np.nan)
+    hi = np.full(b, np.nan)
+    kind = np.zeros(b, int)
+    flo = np.full(b, np.nan)
+    fhi = np.full(b, np.nan)
+    prev = None
+    nfev = 0
+    active = np.arange(b)
+    for j, m in enumerate(grid):
+        sub = system if active.size == b else system.take(active)
+        fl, dv = _margins(sub, m, method)
+        nfev += 1
+        if which == "divergence":
+            fl = np.full_like(dv, np.inf)
+        if prev is not None:
+            pfl, pdv = prev
+            hit_f = fl <= 0
+            hit_d = dv <= 0
+            hit = hit_f | hit_d
+            idx = active[hit]
+            lo[idx], hi[idx] = grid[j - 1], m
+            kind[idx] = np.where(hit_f[hit], FLUTTER, DIVERGENCE)
+            flo[idx] = np.where(hit_f[hit], pfl[hit], pdv[hit])
+            fhi[idx] = np.where(hit_f[hit], fl[hit], dv[hit])
+            # where both flipped in one interval, keep the one that flipped first (linear guess)
+            both = hit_f[hit] & hit_d[hit]
+            if np.any(both):
+                rf = pfl[hit] / (pfl[hit] - fl[hit])
+                rd = pdv[hit] / (pdv[hit] - dv[hit])
+                use_d = both & (rd < rf)
+                kind[idx[use_d]] = DIVERGENCE
+                flo[idx[use_d]] = pdv[hit][use_d]
+                fhi[idx[use_d]] = dv[hit][use_d]
+            keep = ~hit
+            active = active[keep]
+            fl, dv = fl[keep], dv[keep]
+            if active.size == 0:
+                break
+        prev = (fl, dv)
+    return lo, hi, flo, fhi, kind, nfev
+
+
+def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: float = 30.0,
+                 grid_points: int = 30, method: str = "hurwitz", xtol: float = 1e-10,
+                 maxiter: int = 60) -> FlutterResult:
+    """Lowest Mach number in ``[mach_min, mach_max]`` at which the system loses stability.
+
+    Parameters
+    ----------
+    system : AeroelasticSystem
+        The batch of modal aeroelastic systems.
+    mach_min, mach_max : float
+        Search range of the Mach number [-].
+    grid_points : int
+        Points of the uniform bracketing grid (including both ends).
+    method : {"hurwitz", "eig"}
+        Stability function (module docstring).
+    xtol : float
+        Relative tolerance of the root.
+    maxiter : int
+        Iteration limit of the root finder.
+
+    """
+    if not (np.isfinite(mach_min) and np.isfinite(mach_max) and 0 < mach_min < mach_max):
+        raise DomainError(f"flutter search needs 0 < mach_min < mach_max, found "
+                          f"{mach_min}, {mach_max}", quantity="flutter_mach_max")
+    if grid_points < 2:
+        raise DomainError("flutter grid needs at least 2 points", quantity="flutter_grid_points")
+    b, n = system.batch, system.n_modes
+    grid = np.linspace(mach_min, mach_max, int(grid_points))
+    start = np.linalg.eigvals(system.state_matrix(mach_min)).real.max(axis=1)
+    unstable0 = start >= 0
+    lo, hi, flo, fhi, kind, nfev = _first_crossing(system, grid, method, "both")
+    mach = np.full(b, float(mach_max))
+    found = kind > NONE
+    for k in (FLUTTER, DIVERGENCE):
+        idx = np.flatnonzero(kind == k)
+        if idx.size == 0:
+            continue
+        sub = system.take(idx)
+
+        def func(m: np.ndarray, sub: AeroelasticSystem = sub, k: int = k) -> np.ndarray:
+            f, d = _margins(sub, m, method)
+            return f if k == FLUTTER else d
+
+        root, nf = _illinois(func, lo[idx], hi[idx], flo[idx], fhi[idx], xtol, maxiter)
+        mach[idx] = root
+        nfev += nf
+    mach[unstable0] = mach_min
+    found |= unstable0
+    kind[unstable0 & (kind == NONE)] = FLUTTER
+    freq = np.full(b, np.nan)
+    modes = np.full((b, 2), -1)
+    part = np.full((b, n), np.nan)
+    idx = np.flatnonzero(found)
+    if idx.size:
+        sub = system.take(idx)
+        lam, vec = np.linalg.eig(sub.state_matrix(mach[idx]))
+        crit = lam.real.argmax(axis=1)
+        lc = np.take_along_axis(lam, crit[:, None], axis=1)[:, 0]
+        vc = np.take_along_axis(vec, crit[:, None, None], axis=2)[:, :n, 0]
+        freq[idx] = np.where(kind[idx] == DIVERGENCE, 0.0, np.abs(lc.imag))
+        amp = np.abs(vc)
+        amp /= amp.max(axis=1, keepdims=True)
+        part[idx] = amp
+        modes[idx] = np.sort(np.argsort(-amp, axis=1)[:, :2], axis=1) if n > 1 else 0
+    return FlutterResult(mach, freq, found, kind, modes, part, unstable0, nfev, float(mach_max))
+
+
+def divergence_mach(system: AeroelasticSystem, *, mach_min: float = 1.0,
+                    mach_max: float = 30.0, grid_points: int = 30, xtol: float = 1e-12
+                    ) -> np.ndarray:
+    """Lowest Mach number where ``det(K_s + K_a(M)) = 0`` (static divergence); NaN if none."""
+    grid = np.linspace(mach_min, mach_max, int(grid_points))
+    lo, hi, flo, fhi, kind, _ = _first_crossing(system, grid, "eig", "divergence")
+    out = np.full(system.batch, np.nan)
+    idx = np.flatnonzero(kind == DIVERGENCE)
+    if idx.size:
+        sub = system.take(idx)
+        root, _ = _illinois(lambda m: _margins(sub, m, "eig")[1], lo[idx], hi[idx], flo[idx],
+                            fhi[idx], xtol, 100)
+        out[idx] = root
+    return out
+
+
+def track_modes(system: AeroelasticSystem, mach: np.ndarray) -> np.ndarray:
+    """Eigenvalues along a Mach sweep, ordered by branch, shape (G, B, n) complex [1/s].
+
+    Branch ``j`` starts as the oscillatory root of mode ``j`` (upper half plane) at ``mach[0]``
+    and is followed by eigenvector correlation (the modal assurance criterion between
+    consecutive steps, assigned one-to-one by :func:`scipy.optimize.linear_sum_assignment`).
+    Meant for root-locus plots and diagnostics (a loop over samples and steps).
+    """
+    n = system.n_modes
+    out = np.empty((len(mach), system.batch, n), complex)
+    prev_vec: list[np.ndarray | None] = [None] * system.batch
+    for g, m in enumerate(mach):
+        lam, vec = np.linalg.eig(system.state_matrix(float(m)))
+        for b in range(system.batch):
+            order = np.argsort(-lam[b].imag)[:n]  # the n roots of largest imaginary part
+            lb, vb = lam[b, order], vec[b][:n, order]
+            vb = vb / np.linalg.norm(vb, axis=0)
+            if prev_vec[b] is None:
+                srt = np.argsort(lb.imag)
+                lb, vb = lb[srt], vb[:, srt]
+            else:
+                mac = np.abs(prev_vec[b].conj().T @ vb) ** 2
+                _, col = scipy.optimize.linear_sum_assignment(-mac)
+                lb, vb = lb[col], vb[:, col]
+            out[g, b] = lb
+            prev_vec[b] = vb
+    return out
+
+
+@register_analysis("flutter", requires=("modal",),
+                   responses={"flutter_mach": "dimensionless", "flutter_frequency": "rad/s",
+                              "flutter_found": "dimensionless",
+                              "flutter_modes": "dimensionless"})
+def flutter_analysis(ctx: AnalysisContext) -> dict[str, np.ndarray]:
+    """Flutter Mach number at the flight altitude of ``[flight]``."""
+    opts = ctx.options
+    air = air_data(ctx.params)
+    n = int(opts.get("flutter_modes", 4))
+    system = AeroelasticSystem.from_model(ctx.model, ctx.modes(n), air.density,
+                                          air.speed_of_sound,
+                                          order=int(opts.get("piston_order", 2)),
+                                          gamma=air.gamma,
+                                          damping_ratio=float(opts.get("structural_damping", 0.0)))
+    res = find_flutter(system, mach_min=float(opts.get("flutter_mach_min", 1.0)),
+                       mach_max=float(opts.get("flutter_mach_max", 30.0)),
+                       grid_points=int(opts.get("flutter_grid_points", 30)),
+                       method=str(opts.get("flutter_method", "hurwitz")))
+    ctx.store["flutter"] = res
+    return {"flutter_mach": res.mach, "flutter_frequency": res.frequency,
+            "flutter_found": res.found, "flutter_modes": res.modes}

@@ -1,0 +1,66 @@
+"""Air data of a flight condition from the problem's parameters.
+
+The paper states density, pressure and speed of sound at each condition (Table 1); no standard
+atmosphere model is needed. The speed of sound defaults to ``sqrt(gamma p / rho)`` (ideal gas)
+when the problem does not state it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from fuzzywing.exceptions import DomainError
+
+__all__ = ["AirData", "air_data"]
+
+
+@dataclass(frozen=True)
+class AirData:
+    """Air data of one flight condition; every field an array (B,) in SI.
+
+    Attributes
+    ----------
+    density : numpy.ndarray
+        Air density [kg/m^3].
+    speed_of_sound : numpy.ndarray
+        Speed of sound [m/s].
+    gamma : numpy.ndarray
+        Ratio of specific heats [-].
+    mach : numpy.ndarray
+        Flight Mach number of the condition [-].
+
+    """
+
+    density: np.ndarray
+    speed_of_sound: np.ndarray
+    gamma: np.ndarray
+    mach: np.ndarray
+
+    @property
+    def dynamic_pressure(self) -> np.ndarray:
+        """``rho U^2 / 2`` at the condition's Mach number [Pa]."""
+        return 0.5 * self.density * (self.mach * self.speed_of_sound) ** 2
+
+
+def _positive(params: Mapping[str, np.ndarray], key: str) -> np.ndarray:
+    value = np.asarray(params[key], float)
+    if np.any(~np.isfinite(value) | (value <= 0)):
+        raise DomainError(f"{key} must be positive and finite", quantity=key)
+    return value
+
+
+def air_data(params: Mapping[str, np.ndarray], section: str = "flight") -> AirData:
+    """Air data of ``[section]`` (``flight.density``, ``flight.speed_of_sound``, ...)."""
+    rho = _positive(params, f"{section}.density")
+    gamma = _positive(params, f"{section}.ratio_of_specific_heats") \
+        if f"{section}.ratio_of_specific_heats" in params else np.full_like(rho, 1.4)
+    if f"{section}.speed_of_sound" in params:
+        a = _positive(params, f"{section}.speed_of_sound")
+    else:
+        a = np.sqrt(gamma * _positive(params, f"{section}.pressure") / rho)
+    mach = _positive(params, f"{section}.mach")
+    b = np.broadcast_shapes(rho.shape, a.shape, gamma.shape, mach.shape)
+    return AirData(*(np.broadcast_to(v, b).astype(float) for v in (rho, a, gamma, mach)))

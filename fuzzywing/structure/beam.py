@@ -1,0 +1,354 @@
+"""The beam wing of Example 1: a uniform clamped cantilever in bending and torsion.
+
+The hollow symmetric double wedge (chord ``C``, thickness ``T``, semispan ``L``) has its elastic
+axis, shear centre and centroid at mid-chord by symmetry, so bending and torsion are uncoupled
+structurally; the only coupling is aerodynamic (piston theory, :mod:`fuzzywing.aero.piston`).
+
+Discretisation: ``n_el`` equal elements; Euler-Bernoulli bending by cubic Hermite elements
+(DOFs ``w`` [m] and ``dw/dy`` [rad] per node), St-Venant torsion by linear elements (DOF ``theta``
+[rad], nose up positive per node), consistent mass matrices (Przemieniecki, *Theory of Matrix
+Structural Analysis*, 1968, Ch. 5 and 11). DOF order: ``w_1, w'_1, ..., w_n, w'_n, theta_1, ...,
+theta_n`` (node 0, the root, is clamped).
+
+Because the beam is uniform, its matrices are ``K_b = EI/L^3 D Kb D`` and ``M_b = m L D Mb D``
+with ``Kb``, ``Mb`` those of the unit beam and ``D = diag(1, L, 1, L, ...)``; the eigenvectors of
+the unit beam serve every sample (eigenvalues scale by ``EI/(m L^4)``, resp. ``GJ/(I_p L^2)``).
+That is what makes a batch of 10,000 samples cost no more than a few array operations.
+
+The additional masses of Table 1 (fuselage, engines, fuel) are taken to sit in the fuselage, at
+the clamped root: they enter the gross weight of the trim but not the wing's modes (the
+uncoupled frequencies of the bare beam reproduce Table 2's omega_1, omega_2; docs/example1.md).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from functools import lru_cache
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import scipy.linalg
+
+from fuzzywing.exceptions import DomainError
+from fuzzywing.structure.base import AeroSurface, ModalResult, StructuralModel
+from fuzzywing.structure.sections import section_properties
+
+if TYPE_CHECKING:  # pragma: no cover
+    from fuzzywing.problem import Problem
+
+__all__ = ["BeamWing", "build"]
+
+#: Chordwise quadrature: 2-point Gauss-Legendre on each half chord (front, rear), as chord
+#: fractions. The integrands of piston theory on a beam section are polynomials of degree <= 2
+#: in x on each half (the thickness slope jumps at the ridge), so this rule is exact.
+_G2 = 0.5 / np.sqrt(3.0)
+CHORD_POINTS = np.array([0.25 - 0.5 * _G2, 0.25 + 0.5 * _G2, 0.75 - 0.5 * _G2, 0.75 + 0.5 * _G2])
+CHORD_WEIGHTS = np.full(4, 0.25)
+CHORD_SIGN = np.array([1.0, 1.0, -1.0, -1.0])  # sign of the thickness slope dg/dx
+
+
+def _check(name: str, value: np.ndarray) -> np.ndarray:
+    value = np.asarray(value, dtype=float)
+    bad = ~np.isfinite(value) | (value <= 0)
+    if np.any(bad):
+        raise DomainError(f"{name} must be positive and finite, found {value[bad].ravel()[0]!r}",
+                          quantity=name)
+    return value
+
+
+@lru_cache(maxsize=16)
+def _unit_beam(n_el: int, n_gauss: int) -> dict[str, np.ndarray]:
+    """Matrices, eigen-solutions and interpolations of the unit cantilever (span 1)."""
+    h = 1.0 / n_el
+    nb, nt = 2 * n_el, n_el
+    kb = np.zeros((nb + 2, nb + 2))
+    mb = np.zeros((nb + 2, nb + 2))
+    ke = np.array([[12, 6 * h, -12, 6 * h], [6 * h, 4 * h * h, -6 * h, 2 * h * h],
+                   [-12, -6 * h, 12, -6 * h], [6 * h, 2 * h * h, -6 * h, 4 * h * h]]) / h**3
+    me = np.array([[156, 22 * h, 54, -13 * h], [22 * h, 4 * h * h, 13 * h, -3 * h * h],
+                   [54, 13 * h, 156, -22 * h], [-13 * h, -3 * h * h, -22 * h, 4 * h * h]]) * h / 420
+    kt = np.zeros((nt + 1, nt + 1))
+    mt = np.zeros((nt + 1, nt + 1))
+    kte = np.array([[1.0, -1.0], [-1.0, 1.0]]) / h
+    mte = np.array([[2.0, 1.0], [1.0, 2.0]]) * h / 6
+    for e in range(n_el):
+        i = slice(2 * e, 2 * e + 4)
+        kb[i, i] += ke
+        mb[i, i] += me
+        j = slice(e, e + 2)
+        kt[j, j] += kte
+        mt[j, j] += mte
+    kb, mb, kt, mt = kb[2:, 2:], mb[2:, 2:], kt[1:, 1:], mt[1:, 1:]  # clamp the root node
+    lam_b, phi_b = scipy.linalg.eigh(kb, mb)
+    lam_t, phi_t = scipy.linalg.eigh(kt, mt)
+    # spanwise quadrature points: n_gauss Gauss-Legendre points in each element
+    gx, gw = np.polynomial.legendre.leggauss(n_gauss)
+    gx, gw = 0.5 * (gx + 1.0), 0.5 * gw
+    eta = ((np.arange(n_el)[:, None] + gx[None, :]) * h).ravel()
+    weight = np.tile(gw * h, n_el)
+    nw, nth = _interp(eta, n_el)
+    rigid = np.zeros(nb)
+    rigid[0::2] = 1.0
+    return {"kb": kb, "mb": mb, "kt": kt, "mt": mt, "lam_b": lam_b, "phi_b": phi_b,
+            "lam_t": lam_t, "phi_t": phi_t, "kb_inv": np.linalg.inv(kb),
+            "kt_inv": np.linalg.inv(kt), "eta": eta, "weight": weight, "nw": nw, "nt": nth,
+            "mb_rigid": mb @ rigid}
+
+
+def _hermite(xi: np.ndarray, h: float) -> np.ndarray:
+    """Cubic Hermite shape functions at local coordinates ``xi`` in [0, 1], shape (..., 4)."""
+    return np.stack([1 - 3 * xi**2 + 2 * xi**3, h * (xi - 2 * xi**2 + xi**3),
+                     3 * xi**2 - 2 * xi**3, h * (xi**3 - xi**2)], axis=-1)
+
+
+def _interp(eta: np.ndarray, n_el: int) -> tuple[np.ndarray, np.ndarray]:
+    """Rows interpolating bending (unit-beam DOFs) and torsion at stations ``eta`` in [0, 1]."""
+    h = 1.0 / n_el
+    eta = np.asarray(eta, float)
+    elem = np.clip(np.floor(eta / h).astype(int), 0, n_el - 1)
+    xi = eta / h - elem
+    shape = _hermite(xi, h)
+    nw = np.zeros(eta.shape + (2 * n_el + 2,))
+    nt = np.zeros(eta.shape + (n_el + 1,))
+    idx = np.indices(eta.shape)
+    for a in range(4):
+        nw[(*idx, 2 * elem + a)] = shape[..., a]
+    nt[(*idx, elem)] = 1.0 - xi
+    nt[(*idx, elem + 1)] = xi
+    return nw[..., 2:], nt[..., 1:]
+
+
+class BeamWing(StructuralModel):
+    """Uniform clamped beam wing of double-wedge section, batched over samples.
+
+    Parameters
+    ----------
+    chord, thickness : array_like, shape (B,)
+        Chord ``C`` and maximum thickness ``T`` of the double wedge [m].
+    semispan : array_like, shape (B,)
+        Semispan ``L`` [m].
+    youngs_modulus, shear_modulus : array_like, shape (B,)
+        ``E`` and ``G`` [Pa].
+    density : array_like, shape (B,)
+        Material density [kg/m^3].
+    solidity : array_like, shape (B,)
+        Material area over the area of the outer diamond [-], in (0, 1].
+    section_model : str
+        ``"cavity"`` or ``"thin_wall"`` (:mod:`fuzzywing.structure.sections`).
+    n_elements : int
+        Beam elements along the span.
+    n_gauss : int
+        Spanwise aerodynamic points per element.
+
+    """
+
+    def __init__(self, chord: Any, thickness: Any, semispan: Any, youngs_modulus: Any,
+                 shear_modulus: Any, density: Any, solidity: Any, *,
+                 section_model: str = "cavity", n_elements: int = 20, n_gauss: int = 3) -> None:
+        arrays = {"C": chord, "T": thickness, "geometry.semispan": semispan,
+                  "material.youngs_modulus": youngs_modulus,
+                  "material.shear_modulus": shear_modulus, "material.density": density,
+                  "geometry.solidity": solidity}
+        checked = {k: np.atleast_1d(_check(k, v)) for k, v in arrays.items()}
+        b = np.broadcast_shapes(*(v.shape for v in checked.values()))
+        if len(b) != 1:
+            raise DomainError(f"beam inputs must be scalars or arrays (B,), found shape {b}",
+                              quantity="batch")
+        c, t, span, e, g, rho, s = (np.broadcast_to(v, b).astype(float) for v in checked.values())
+        if np.any(s > 1.0):
+            raise DomainError("geometry.solidity must not exceed 1", quantity="geometry.solidity")
+        if int(n_elements) < 1:
+            raise DomainError("beam_elements must be >= 1", quantity="beam_elements")
+        self.chord, self.thickness, self.semispan = c, t, span
+        self.youngs_modulus, self.shear_modulus, self.density, self.solidity = e, g, rho, s
+        self.section_model = section_model
+        self.section = section_properties(section_model, c, t, s)
+        self.n_elements = int(n_elements)
+        self.n_gauss = int(n_gauss)
+        self._ref = _unit_beam(self.n_elements, self.n_gauss)
+        self.batch = int(b[0])
+        self.n_dof = 3 * self.n_elements
+        self._nb = 2 * self.n_elements
+        self.bending_stiffness = e * self.section.inertia
+        self.torsion_stiffness = g * self.section.torsion_constant
+        self.mass_per_length = rho * self.section.area
+        self.polar_mass_per_length = rho * self.section.polar_inertia
+        self.structural_mass = self.mass_per_length * span
+        self.attached_mass = np.zeros(self.batch)
+        # D of the module docstring: physical DOFs -> unit-beam DOFs
+        self._d = np.ones((self.batch, self._nb))
+        self._d[:, 1::2] = span[:, None]
+        self.surface = self._surface()
+        self.tip_vector = np.zeros((self.batch, self.n_dof))
+        self.tip_vector[:, self._nb - 2] = 1.0
+
+    # -- geometry -------------------------------------------------------------------------------
+
+    def _surface(self) -> AeroSurface:
+        ref = self._ref
+        c, span = self.chord[:, None], self.semispan[:, None]
+        s, q = ref["eta"].size, CHORD_POINTS.size
+        x = (c * np.tile(CHORD_POINTS, s)[None, :])
+        y = span * np.repeat(ref["eta"], q)[None, :]
+        area = span * c * np.outer(ref["weight"], CHORD_WEIGHTS).ravel()[None, :]
+        tau = (self.thickness / self.chord)[:, None]
+        slope = tau * np.tile(CHORD_SIGN, s)[None, :]
+        return AeroSurface(x=x, y=np.broadcast_to(y, x.shape).copy(), area=area,
+                           thickness_slope=slope, chord=np.broadcast_to(c, x.shape).copy(),
+                           pitch_axis_x=0.5 * self.chord)
+
+    # -- matrices ---------------------------------------------------------------------------------
+
+    def mass_matrix(self) -> np.ndarray:
+        """Consistent mass matrix, shape (B, n_dof, n_dof)."""
+        out = np.zeros((self.batch, self.n_dof, self.n_dof))
+        nb, span, d = self._nb, self.semispan, self._d
+        out[:, :nb, :nb] = (self.mass_per_length * span)[:, None, None] * \
+            d[:, :, None] * self._ref["mb"][None] * d[:, None, :]
+        out[:, nb:, nb:] = (self.polar_mass_per_length * span)[:, None, None] * self._ref["mt"]
+        return out
+
+    def stiffness_matrix(self) -> np.ndarray:
+        """Stiffness matrix, shape (B, n_dof, n_dof)."""
+        out = np.zeros((self.batch, self.n_dof, self.n_dof))
+        nb, span, d = self._nb, self.semispan, self._d
+        out[:, :nb, :nb] = (self.bending_stiffness / span**3)[:, None, None] * \
+            d[:, :, None] * self._ref["kb"][None] * d[:, None, :]
+        out[:, nb:, nb:] = (self.torsion_stiffness / span)[:, None, None] * self._ref["kt"]
+        return out
+
+    # -- modes and statics ----------------------------------------------------------------------
+
+    def modes(self, n: int) -> ModalResult:
+        """Return the ``n`` lowest modes (bending and torsion merged by frequency per sample)."""
+        ref, nb, nt = self._ref, self._nb, self.n_elements
+        if n < 1 or n > self.n_dof:
+            raise DomainError(f"number of modes must lie in [1, {self.n_dof}], found {n}",
+                              quantity="modes")
+        kb, kt = min(n, nb), min(n, nt)
+        span = self.semispan
+        wb = np.sqrt(ref["lam_b"][None, :kb] *
+                     (self.bending_stiffness / (self.mass_per_length * span**4))[:, None])
+        wt = np.sqrt(ref["lam_t"][None, :kt] *
+                     (self.torsion_stiffness / (self.polar_mass_per_length * span**2))[:, None])
+        cand = np.zeros((self.batch, self.n_dof, kb + kt))
+        cand[:, :nb, :kb] = ref["phi_b"][None, :, :kb] / self._d[:, :, None] / \
+            np.sqrt(self.mass_per_length * span)[:, None, None]
+        cand[:, nb:, kb:] = ref["phi_t"][None, :, :kt] / \
+            np.sqrt(self.polar_mass_per_length * span)[:, None, None]
+        omega = np.concatenate([wb, wt], axis=1)
+        order = np.argsort(omega, axis=1, kind="stable")[:, :n]
+        names = np.array([f"bending {i + 1}" for i in range(kb)] +
+                         [f"torsion {i + 1}" for i in range(kt)])
+        kinds = names[order]
+        labels = tuple(str(v) for v in kinds[0]) if np.all(kinds == kinds[0]) else ()
+        return ModalResult(np.take_along_axis(omega, order, axis=1),
+                           np.take_along_axis(cand, order[:, None, :], axis=2), labels, kinds)
+
+    def static_solve(self, F: np.ndarray) -> np.ndarray:
+        """Solve ``K u = F`` exactly with the unit beam's inverse, ``F`` (B, n_dof, k)."""
+        ref, nb, span, d = self._ref, self._nb, self.semispan, self._d
+        u = np.empty_like(F, dtype=float)
+        fb = F[:, :nb] / d[:, :, None]
+        u[:, :nb] = (span**3 / self.bending_stiffness)[:, None, None] / d[:, :, None] * \
+            np.matmul(ref["kb_inv"], fb)
+        u[:, nb:] = (span / self.torsion_stiffness)[:, None, None] * \
+            np.matmul(ref["kt_inv"], F[:, nb:])
+        return u
+
+    # -- maps to the aerodynamic points -----------------------------------------------------------
+
+    def _stations(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Heave ``h`` (B, S, k) and twist ``theta`` (B, S, k) at the spanwise points."""
+        ref, nb = self._ref, self._nb
+        h = np.matmul(ref["nw"], u[:, :nb] * self._d[:, :, None])
+        theta = np.matmul(ref["nt"], u[:, nb:])
+        return h, theta
+
+    def point_displacement(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``w = h + (x_ea - x) theta`` and ``dw/dx = -theta`` at the points, (B, P, k) each."""
+        h, theta = self._stations(u)
+        bsz, s, k = h.shape
+        arm = (self.chord[:, None] * (0.5 - CHORD_POINTS)[None, :])  # x_ea - x, (B, 4)
+        w = h[:, :, None, :] + arm[:, None, :, None] * theta[:, :, None, :]
+        wx = np.broadcast_to(-theta[:, :, None, :], w.shape)
+        q = CHORD_POINTS.size
+        return w.reshape(bsz, s * q, k), wx.reshape(bsz, s * q, k)
+
+    def point_loads(self, f: np.ndarray) -> np.ndarray:
+        """Transpose of the ``w`` map: point forces (B, P, k) -> DOF loads (B, n_dof, k)."""
+        ref, nb = self._ref, self._nb
+        bsz, p, k = f.shape
+        q = CHORD_POINTS.size
+        f4 = f.reshape(bsz, p // q, q, k)
+        arm = (self.chord[:, None] * (0.5 - CHORD_POINTS)[None, :])
+        fh = f4.sum(axis=2)
+        ft = np.einsum("bsqk,bq->bsk", f4, arm)
+        out = np.empty((bsz, self.n_dof, k))
+        out[:, :nb] = self._d[:, :, None] * np.matmul(ref["nw"].T, fh)
+        out[:, nb:] = np.matmul(ref["nt"].T, ft)
+        return out
+
+    # -- responses --------------------------------------------------------------------------------
+
+    def stress(self, u: np.ndarray) -> np.ndarray:
+        """Largest maximum principal stress magnitude over the element ends, (B, k) [Pa].
+
+        Bending stress ``E w'' z_max`` at the ridge (top or bottom of the section, whichever is
+        in tension or compression) combined with Bredt's torsional shear stress
+        ``G J theta' / (2 A_e t)`` at the same point.
+        """
+        nb, n_el, span = self._nb, self.n_elements, self.semispan
+        h = 1.0 / n_el
+        full = np.concatenate([np.zeros((u.shape[0], 2, u.shape[2])),
+                               u[:, :nb] * self._d[:, :, None]], axis=1)  # with the root node
+        w0, s0 = full[:, 0:-2:2], full[:, 1:-1:2]
+        w1, s1 = full[:, 2::2], full[:, 3::2]
+        # second derivatives of the Hermite interpolant at xi = 0 and xi = 1 (unit beam)
+        k0 = (-6 * w0 - 4 * h * s0 + 6 * w1 - 2 * h * s1) / h**2
+        k1 = (6 * w0 + 2 * h * s0 - 6 * w1 + 4 * h * s1) / h**2
+        curv = np.concatenate([k0, k1], axis=1) / (span**2)[:, None, None]
+        th = np.concatenate([np.zeros((u.shape[0], 1, u.shape[2])), u[:, nb:]], axis=1)
+        rate = np.diff(th, axis=1) / (h * span)[:, None, None]
+        rate = np.concatenate([rate, rate], axis=1)
+        sigma = (self.youngs_modulus * self.section.extreme_fibre)[:, None, None] * curv
+        tau_per_rate = self.torsion_stiffness * self.section.shear_stress_per_torque()
+        tau = tau_per_rate[:, None, None] * rate
+        principal = 0.5 * np.abs(sigma) + np.sqrt(0.25 * sigma**2 + tau**2)
+        return principal.max(axis=1)
+
+    def station_vector(self, y: np.ndarray | float) -> np.ndarray:
+        """Selector of the vertical displacement of the elastic axis at station ``y`` [m]."""
+        y = np.broadcast_to(np.asarray(y, float), (self.batch,))
+        eta = y / self.semispan
+        if np.any((eta < 0) | (eta > 1 + 1e-12)):
+            raise DomainError("span station must lie in [0, semispan]", quantity="station")
+        nw, _ = _interp(np.clip(eta, 0.0, 1.0), self.n_elements)
+        r = np.zeros((self.batch, self.n_dof))
+        r[:, :self._nb] = nw * self._d
+        return r
+
+    def inertia_loads(self, accel_z: np.ndarray) -> np.ndarray:
+        """DOF loads ``-M r a`` of a uniform upward acceleration ``a`` (B,) [m/s^2]."""
+        a = np.broadcast_to(np.asarray(accel_z, float), (self.batch,))
+        out = np.zeros((self.batch, self.n_dof))
+        out[:, :self._nb] = -(a * self.mass_per_length * self.semispan)[:, None] * \
+            self._d * self._ref["mb_rigid"][None, :]
+        return out
+
+
+def build(problem: Problem, x: np.ndarray, params: Mapping[str, np.ndarray]) -> BeamWing:
+    """Build the beam wing of ``problem`` for designs ``x`` (B, n_x) [SI] and ``params``."""
+    names = problem.design.names
+    x = np.atleast_2d(np.asarray(x, float))
+    try:
+        t, c = x[:, names.index("T")], x[:, names.index("C")]
+    except ValueError as exc:
+        raise DomainError(f"the beam needs design variables 'T' and 'C', found {names}",
+                          quantity="design") from exc
+    opts = problem.options
+    return BeamWing(c, t, params["geometry.semispan"], params["material.youngs_modulus"],
+                    params["material.shear_modulus"], params["material.density"],
+                    params["geometry.solidity"],
+                    section_model=str(opts.get("section_model", "cavity")),
+                    n_elements=int(opts.get("beam_elements", 20)))
