@@ -1,0 +1,120 @@
+"""Generalized eigenproblem of the FE wing and the SEREP reduction to the transverse DOFs.
+
+Natural modes solve ``K phi = omega^2 M phi``. At the sizes of the wing (10^2-10^4 DOFs, a few
+modes) a sparse shift-invert Lanczos iteration (ARPACK through :func:`scipy.sparse.linalg.eigsh`)
+about ``sigma = 0``, reusing one sparse LU factorization of ``K``, is much faster than a dense
+solve; below :data:`DENSE_LIMIT` DOFs the dense LAPACK solver is used.
+
+SEREP (System Equivalent Reduction Expansion Process; O'Callahan, Avitabile & Riemer 1989):
+with ``Phi_a`` the rows of the kept modes at the master DOFs, ``T = Phi Phi_a^+`` maps master
+displacements to the full set, and ``K_a = T^T K T``, ``M_a = T^T M T``. With as many masters as
+kept modes (and ``Phi_a`` well conditioned) the reduced eigenproblem has exactly the kept
+frequencies; with more masters the reduced matrices are rank-deficient, so flutter is done in
+modal coordinates.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from fuzzywing.exceptions import DomainError
+
+__all__ = ["DENSE_LIMIT", "Serep", "choose_masters", "eigen", "serep"]
+
+#: Below this DOF count the dense solver is faster than shift-invert Lanczos.
+DENSE_LIMIT = 300
+
+
+def eigen(K: sp.spmatrix, M: sp.spmatrix, n: int, lu: spla.SuperLU | None = None
+          ) -> tuple[np.ndarray, np.ndarray]:
+    """Return the ``n`` lowest modes of ``K phi = omega^2 M phi``.
+
+    Parameters
+    ----------
+    K, M : scipy.sparse matrix
+        Symmetric stiffness (positive definite) [N/m] and mass (positive definite) [kg].
+    n : int
+        Number of modes.
+    lu : scipy.sparse.linalg.SuperLU, optional
+        A factorization of ``K`` to reuse.
+
+    Returns
+    -------
+    omega : numpy.ndarray
+        (n,) circular frequencies, ascending [rad/s].
+    phi : numpy.ndarray
+        (n_dof, n) mode shapes with ``phi^T M phi = I``.
+
+    """
+    size = K.shape[0]
+    if not 1 <= n < size:
+        raise DomainError(f"asked for {n} modes of a {size}-DOF model", quantity="modes")
+    if size <= DENSE_LIMIT:
+        lam, phi = sla.eigh(K.toarray(), M.toarray(), subset_by_index=[0, n - 1])
+    else:
+        if lu is None:
+            lu = spla.splu(sp.csc_matrix(K))
+        op = spla.LinearOperator(K.shape, matvec=lu.solve, dtype=float)
+        lam, phi = spla.eigsh(K, k=n, M=M, sigma=0.0, which="LM", OPinv=op,
+                              ncv=min(size - 1, max(2 * n + 1, 20)), tol=1e-12)
+        order = np.argsort(lam)
+        lam, phi = lam[order], phi[:, order]
+        # ARPACK's vectors are M-orthonormal to its tolerance; renormalize exactly
+        phi = phi / np.sqrt(np.einsum("ij,ij->j", phi, M @ phi))
+    if np.any(lam <= 0):
+        raise DomainError("the stiffness matrix is not positive definite (a mechanism)",
+                          quantity="stiffness")
+    return np.sqrt(lam), phi
+
+
+def choose_masters(phi: np.ndarray, candidates: np.ndarray, n_masters: int) -> np.ndarray:
+    """Pick ``n_masters`` of the ``candidates`` DOFs that keep ``Phi_a`` best conditioned.
+
+    QR with column pivoting of ``Phi[candidates].T`` orders the candidate rows by how much
+    independent modal information each adds (a standard choice for SEREP masters).
+    """
+    if n_masters > candidates.size:
+        raise DomainError(f"asked for {n_masters} masters out of {candidates.size} candidates",
+                          quantity="masters")
+    _, _, piv = sla.qr(phi[candidates].T, pivoting=True, mode="economic")
+    return np.sort(candidates[piv[:n_masters]])
+
+
+@dataclass(frozen=True)
+class Serep:
+    """A SEREP reduction: masters, transformation and reduced matrices.
+
+    Attributes
+    ----------
+    masters : numpy.ndarray
+        Master DOF indices.
+    T : numpy.ndarray
+        (n_dof, n_masters) expansion: full displacements = ``T @ u_masters``.
+    K, M : numpy.ndarray
+        Reduced stiffness and mass (n_masters, n_masters).
+
+    """
+
+    masters: np.ndarray
+    T: np.ndarray
+    K: np.ndarray
+    M: np.ndarray
+
+    def frequencies(self) -> np.ndarray:
+        """Circular frequencies of the reduced system [rad/s].
+
+        Only meaningful when the masters are as many as the modes.
+        """
+        lam = sla.eigh(self.K, self.M, eigvals_only=True)
+        return np.sqrt(np.abs(lam))
+
+
+def serep(K: sp.spmatrix, M: sp.spmatrix, phi: np.ndarray, masters: np.ndarray) -> Serep:
+    """SEREP reduction of ``(K, M)`` with the modes ``phi`` onto the DOFs ``masters``."""
+    T = phi @ np.linalg.pinv(phi[masters])
+    return Serep(np.asarray(masters), T, T.T @ (K @ T), T.T @ (M @ T))

@@ -1,0 +1,328 @@
+"""The finite-element wing as a :class:`~fuzzywing.structure.base.StructuralModel`.
+
+Design variables (Table 4): ``x1..x4`` cover thickness of the skin regions (root first) [m],
+``x5`` spar and rib web thickness [m], ``x6`` cross-sectional area of the bars (caps and posts)
+[m^2]. The mesh, element geometry and assembly pattern are cached per geometry and refinement
+level (:func:`cached_assembly`); a design only scales the unit matrices, so building a model is
+a few vector operations and one sparse LU factorization per sample.
+
+Non-structural masses (Table 3), per half wing: half the engines, at the documented engine point;
+half the fuel, spread over the box in proportion to its internal volume (area x depth); the
+fuselage and payload act at the clamped root and so carry no inertia in the cantilever modes (they
+enter the lift that trim must produce). Stresses are the largest principal-stress magnitude over
+every triangle, web (the shear stress) and bar; the bottom half mirrors the top.
+
+The aerodynamic surface is the set of cover-triangle centroids (area weights = triangle areas);
+the section is a parabolic arc of thickness ratio ``depth_ratio``, half-thickness
+``g = 2 tau c xi (1 - xi)``, slope ``dg/dx = 2 tau (1 - 2 xi)``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from fuzzywing.exceptions import DomainError
+from fuzzywing.structure.base import AeroSurface, ModalResult, StructuralModel
+from fuzzywing.structure.fem.assembly import Assembly, assemble
+from fuzzywing.structure.fem.elements import principal_max
+from fuzzywing.structure.fem.geometry import Layout, Planform
+from fuzzywing.structure.fem.mesh import DOF_W, DOF_WMID, generate_mesh
+from fuzzywing.structure.fem.modal import Serep, choose_masters, eigen, serep
+from fuzzywing.units import G0
+
+__all__ = ["FEWing", "cached_assembly"]
+
+#: Number of design variables: four skin regions, web thickness, bar area (Table 4).
+N_WEB, N_BAR = "web thickness", "bar area"
+
+
+def _layout_key(layout: Layout) -> tuple[Any, ...]:
+    pf = layout.planform
+    arrays = (pf.le_y, pf.le_x, pf.te_y, pf.te_x, layout.spar_fractions, layout.rib_fractions,
+              layout.skin_region_fractions)
+    return (tuple(tuple(float(v) for v in a) for a in arrays), layout.depth_ratio,
+            layout.engine_span_fraction, layout.engine_chord_fraction)
+
+
+@lru_cache(maxsize=16)
+def _cached(key: tuple[Any, ...], level: int) -> Assembly:
+    (ly, lx, ty, tx, spars, ribs, skins), depth, es, ec = key
+    layout = Layout(Planform(np.array(ly), np.array(lx), np.array(ty), np.array(tx)),
+                    np.array(spars), np.array(ribs), np.array(skins), depth, es, ec)
+    return assemble(generate_mesh(layout, level))
+
+
+def cached_assembly(layout: Layout, level: int) -> Assembly:
+    """Return the :class:`Assembly` of ``layout`` at ``level``, built once per geometry."""
+    return _cached(_layout_key(layout), int(level))
+
+
+def _batch(name: str, value: Any, batch: int) -> np.ndarray:
+    v = np.atleast_1d(np.asarray(value, dtype=float))
+    if v.ndim != 1 or v.size not in (1, batch):
+        raise DomainError(f"{name}: expected a scalar or an array of {batch} samples, found shape "
+                          f"{v.shape}", quantity=name)
+    if not np.all(np.isfinite(v)):
+        raise DomainError(f"{name} must be finite, found {v}", quantity=name)
+    return np.broadcast_to(v, (batch,)).astype(float)
+
+
+class FEWing(StructuralModel):
+    """Finite-element half wing for a batch of designs and material/mass parameters.
+
+    Parameters
+    ----------
+    layout : Layout
+        Planform and structural layout.
+    x : array_like, shape (B, 6) or (6,)
+        Design variables ``x1..x4`` [m], ``x5`` [m], ``x6`` [m^2] (more skin regions: more
+        leading columns, one per region).
+    youngs_modulus, density : array_like, shape (B,) or scalar
+        ``E`` [Pa] and mass density [kg/m^3].
+    poissons_ratio : array_like, shape (B,) or scalar
+        ``nu`` [-] of the cover (plane stress).
+    shear_modulus : array_like or None
+        Web shear modulus ``G`` [Pa]; ``E / (2 (1 + nu))`` when None.
+    engine_mass, fuel_mass : array_like, shape (B,) or scalar
+        Non-structural masses carried by this half wing [kg].
+    level : int
+        Mesh refinement level.
+    names : sequence of str, optional
+        Design-variable names, used in error messages.
+
+    """
+
+    def __init__(self, layout: Layout, x: Any, youngs_modulus: Any, density: Any,
+                 poissons_ratio: Any, engine_mass: Any, fuel_mass: Any, *,
+                 shear_modulus: Any = None, level: int = 2,
+                 names: tuple[str, ...] | None = None) -> None:
+        self.assembly = A = cached_assembly(layout, level)
+        self.mesh = A.mesh
+        nr = A.n_regions
+        x = np.atleast_2d(np.asarray(x, dtype=float))
+        if x.ndim != 2 or x.shape[1] != nr + 2:
+            raise DomainError(f"expected {nr + 2} design variables ({nr} skin regions, web "
+                              f"thickness, bar area), found shape {x.shape}", quantity="design")
+        names = tuple(names) if names is not None else tuple(f"x{i + 1}" for i in range(nr + 2))
+        bad = ~(np.isfinite(x) & (x > 0))
+        if np.any(bad):
+            j = int(np.argwhere(bad)[0, 1])
+            what = ("skin thickness" if j < nr else "web thickness" if j == nr else "bar area")
+            raise DomainError(f"design variable {names[j]} ({what}) must be positive and finite, "
+                              f"found {x[bad][0]:g}", quantity=names[j])
+        B = x.shape[0]
+        E = _batch("material.youngs_modulus", youngs_modulus, B)
+        rho = _batch("material.density", density, B)
+        nu = _batch("material.poissons_ratio", poissons_ratio, B)
+        for name, v in (("material.youngs_modulus", E), ("material.density", rho)):
+            if np.any(v <= 0):
+                raise DomainError(f"{name} must be positive, found {v.min():g}", quantity=name)
+        if np.any((nu <= -1.0) | (nu >= 0.5)):
+            raise DomainError(f"material.poissons_ratio must lie in (-1, 0.5), found {nu}",
+                              quantity="material.poissons_ratio")
+        G = E / (2.0 * (1.0 + nu)) if shear_modulus is None else _batch(
+            "material.shear_modulus", shear_modulus, B)
+        if np.any(G <= 0):
+            raise DomainError("material.shear_modulus must be positive",
+                              quantity="material.shear_modulus")
+        m_eng = _batch("masses.engines", engine_mass, B)
+        m_fuel = _batch("masses.fuel", fuel_mass, B)
+        if np.any(m_eng < 0) or np.any(m_fuel < 0):
+            raise DomainError("non-structural masses must be non-negative", quantity="masses")
+
+        self.batch, self.n_dof = B, self.mesh.n_dof
+        self.x, self.E, self.G, self.nu, self.rho = x, E, G, nu, rho
+        # stiffness scales: per region (E t / (1 - nu^2)) * (K_a + nu K_b), webs G t (shear)
+        # and E t (direct, on the posts), bars E A
+        c = E[:, None] * x[:, :nr] / (1.0 - nu[:, None] ** 2)
+        ks = np.empty((B, 2 * nr + 3))
+        ks[:, 0:2 * nr:2], ks[:, 1:2 * nr:2] = c, c * nu[:, None]
+        ks[:, 2 * nr], ks[:, 2 * nr + 1] = G * x[:, nr], E * x[:, nr]
+        ks[:, 2 * nr + 2] = E * x[:, nr + 1]
+        ms = np.column_stack([rho[:, None] * x, m_fuel, m_eng])
+        self._ks, self._ms = ks, ms
+        self.structural_mass = rho * (x @ A.volume)
+        self.attached_mass = m_eng + m_fuel
+        self._lu: list[spla.SuperLU | None] = [None] * B
+        self._modes: dict[int, ModalResult] = {}
+
+        m = self.mesh
+        lay = m.layout
+        pf = lay.planform
+        cy = pf.chord(A.centroid_y)
+        xi = (A.centroid_x - pf.x_le(A.centroid_y)) / cy
+        P = A.centroid_x.size
+
+        def tile(v: np.ndarray) -> np.ndarray:
+            return np.broadcast_to(v, (B, P)).copy()
+
+        self.surface = AeroSurface(
+            x=tile(A.centroid_x), y=tile(A.centroid_y), area=tile(A.tri_area),
+            thickness_slope=tile(2.0 * lay.depth_ratio * (1.0 - 2.0 * xi)), chord=tile(cy),
+            pitch_axis_x=np.full(B, 0.5 * float(pf.chord(0.0))))
+        # tip: the trailing-edge corner of the tip rib (aft and outboard: for this swept wing the
+        # point of largest bending deflection)
+        tip_node = m.grid_index(m.eta.size - 1, m.xi.size - 1)
+        self._tip_row = m.w_rows()[tip_node].toarray().ravel()
+        self.tip_vector = np.broadcast_to(self._tip_row, (B, self.n_dof)).copy()
+        self._rigid = np.zeros(self.n_dof)
+        self._rigid[(m.dof_kind == DOF_W) | (m.dof_kind == DOF_WMID)] = 1.0
+
+    # -- matrices --
+
+    def stiffness_sparse(self, b: int = 0) -> sp.csr_matrix:
+        """Stiffness matrix of sample ``b`` (sparse CSR) [N/m]."""
+        return self.assembly.stiffness.combine(self._ks[b])
+
+    def mass_sparse(self, b: int = 0) -> sp.csr_matrix:
+        """Mass matrix of sample ``b`` (sparse CSR) [kg]."""
+        return self.assembly.mass.combine(self._ms[b])
+
+    def stiffness_matrix(self) -> np.ndarray:
+        """Dense stiffness matrices (B, n_dof, n_dof) [N/m] (large: prefer the sparse ones)."""
+        return np.stack([self.stiffness_sparse(b).toarray() for b in range(self.batch)])
+
+    def mass_matrix(self) -> np.ndarray:
+        """Dense mass matrices (B, n_dof, n_dof) [kg] (large: prefer the sparse ones)."""
+        return np.stack([self.mass_sparse(b).toarray() for b in range(self.batch)])
+
+    def _factor(self, b: int) -> spla.SuperLU:
+        lu = self._lu[b]
+        if lu is None:
+            lu = spla.splu(sp.csc_matrix(self.stiffness_sparse(b)))
+            self._lu[b] = lu
+        return lu
+
+    # -- modes and statics --
+
+    def modes(self, n: int) -> ModalResult:
+        """Return the ``n`` lowest natural modes of every sample (mass-normalized)."""
+        n = int(n)
+        for have, res in self._modes.items():
+            if have >= n:
+                return res.truncate(n) if have > n else res
+        omega = np.empty((self.batch, n))
+        shapes = np.empty((self.batch, self.n_dof, n))
+        for b in range(self.batch):
+            omega[b], shapes[b] = eigen(self.stiffness_sparse(b), self.mass_sparse(b), n,
+                                        lu=self._factor(b))
+        res = ModalResult(omega, shapes)
+        self._modes[n] = res
+        return res
+
+    def serep(self, n: int, masters: np.ndarray | None = None, b: int = 0) -> Serep:
+        """SEREP reduction of sample ``b`` with the ``n`` lowest modes onto transverse masters.
+
+        ``masters`` defaults to ``n`` transverse DOFs chosen by :func:`choose_masters`.
+        """
+        phi = self.modes(n).shapes[b]
+        if masters is None:
+            masters = choose_masters(phi, self.mesh.transverse_dofs, n)
+        return serep(self.stiffness_sparse(b), self.mass_sparse(b), phi, np.asarray(masters))
+
+    def static_solve(self, F: np.ndarray) -> np.ndarray:
+        """Solve ``K u = F`` for every sample; ``F`` (B, n_dof, k) [N] -> ``u`` [m]."""
+        F = np.asarray(F, dtype=float)
+        out = np.empty_like(F)
+        for b in range(self.batch):
+            out[b] = self._factor(b).solve(np.ascontiguousarray(F[b]))
+        return out
+
+    # -- maps to the aerodynamic points --
+
+    @staticmethod
+    def _apply(S: sp.spmatrix, u: np.ndarray) -> np.ndarray:
+        B, n, k = u.shape
+        return (S @ u.transpose(1, 0, 2).reshape(n, B * k)).reshape(-1, B, k).transpose(1, 0, 2)
+
+    def point_displacement(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``w`` [m] and ``dw/dx`` [-] at the triangle centroids, (B, P, k) each."""
+        u = np.asarray(u, dtype=float)
+        return self._apply(self.assembly.w_points, u), self._apply(self.assembly.wx_points, u)
+
+    def point_loads(self, f: np.ndarray) -> np.ndarray:
+        """Generalized loads (B, n_dof, k) of vertical point forces ``f`` (B, P, k) [N]."""
+        return self._apply(self.assembly.w_points.T.tocsr(), np.asarray(f, dtype=float))
+
+    # -- responses --
+
+    def element_stresses(self, u: np.ndarray) -> dict[str, np.ndarray]:
+        """Largest principal-stress magnitude of every element [Pa], each (B, n_e, k).
+
+        Keys: ``"triangles"``, ``"webs"`` (the shear stress), ``"bars"`` (caps then posts).
+        """
+        u = np.asarray(u, dtype=float)
+        A = self.assembly
+        B, _, k = u.shape
+        eps = self._apply(A.strain_cst, u).reshape(B, -1, 3, k)
+        E = self.E[:, None, None]
+        nu = self.nu[:, None, None]
+        f = E / (1.0 - nu**2)
+        sx = f * (eps[:, :, 0] + nu * eps[:, :, 1])
+        sy = f * (nu * eps[:, :, 0] + eps[:, :, 1])
+        txy = f * 0.5 * (1.0 - nu) * eps[:, :, 2]
+        return {"triangles": principal_max(sx, sy, txy),
+                "webs": np.abs(self.G[:, None, None] * self._apply(A.strain_web, u)),
+                "bars": np.abs(E * self._apply(A.strain_bar, u))}
+
+    def stress(self, u: np.ndarray) -> np.ndarray:
+        """Largest principal-stress magnitude over every element, (B, k) [Pa]."""
+        s = self.element_stresses(u)
+        return np.max(np.concatenate([v for v in s.values()], axis=1), axis=1)
+
+    def point_vector(self, x: float, y: float) -> np.ndarray:
+        """Selector (B, n_dof) of the vertical displacement at plan point ``(x, y)`` [m]."""
+        try:
+            row = self.assembly.point_rows(np.array([x]), np.array([y])).toarray().ravel()
+        except ValueError as exc:
+            raise DomainError(str(exc), quantity="station") from exc
+        return np.broadcast_to(row, (self.batch, self.n_dof)).copy()
+
+    def station_vector(self, y: np.ndarray | float, chord_fraction: float = 0.5) -> np.ndarray:
+        """Selector (B, n_dof) of the vertical displacement at span station ``y`` [m].
+
+        The point is at ``chord_fraction`` of the local chord (default mid-chord).
+        """
+        y = np.broadcast_to(np.asarray(y, dtype=float), (self.batch,))
+        pf = self.mesh.layout.planform
+        if np.any((y < 0) | (y > pf.semispan * (1 + 1e-12))):
+            raise DomainError(f"span station must lie in [0, {pf.semispan:g} m], found {y}",
+                              quantity="station")
+        out = np.empty((self.batch, self.n_dof))
+        for b, yb in enumerate(y):
+            yb = min(float(yb), pf.semispan)
+            xb = float(pf.x_le(yb) + chord_fraction * pf.chord(yb))
+            out[b] = self.point_vector(xb, yb)[0]
+        return out
+
+    def inertia_loads(self, accel_z: np.ndarray) -> np.ndarray:
+        """DOF loads ``-M r a`` of a uniform upward acceleration ``a`` (B,) [m/s^2]."""
+        a = _batch("accel_z", accel_z, self.batch)
+        return np.stack([-a[b] * (self.mass_sparse(b) @ self._rigid) for b in range(self.batch)])
+
+    @property
+    def rigid_vector(self) -> np.ndarray:
+        """Free-DOF vector of a unit upward rigid translation, (n_dof,)."""
+        return self._rigid.copy()
+
+
+def build(problem: Any, x: np.ndarray, params: Mapping[str, Any]) -> FEWing:
+    """Build the FE wing of ``problem`` for designs ``x`` (B, n_x) [SI] and ``params`` (SI)."""
+    from fuzzywing.structure.fem.geometry import layout_from_problem
+
+    layout = layout_from_problem(problem, params)
+    p = {**problem.nominal(), **dict(params)}
+    opts = problem.options
+    level = int(opts.get("refinement", 2))
+    shear = p.get("material.shear_modulus") if "material.shear_modulus" in problem.params else None
+    return FEWing(layout, x, p["material.youngs_modulus"], p["material.density"],
+                  p.get("material.poissons_ratio", 0.3),
+                  np.asarray(p.get("masses.engines", 0.0)) / G0 / 2.0,
+                  np.asarray(p.get("masses.fuel", 0.0)) / G0 / 2.0,
+                  shear_modulus=shear, level=level, names=problem.design.names)
