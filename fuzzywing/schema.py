@@ -141,6 +141,9 @@ COMMON_SCHEMA: dict[str, dict[str, QuantitySpec]] = {
         "main_friction": _q(FORCE, "505.8 lbf", positive=False),
         "nose_friction": _q(FORCE, "303.5 lbf", positive=False),
         "gear_distance": _q(LENGTH, "20 ft"),
+        # not in the paper: simulated time of the taxi run (default: both gears over the profile
+        # plus one period of the slowest mode on the tires; fuzzywing.analysis.taxiing)
+        "duration": _q(TIME, "30 s", required=False),
     },
     "limits": {
         "frequency_1_lower": _q(FREQUENCY, "12.5664 rad/s", positive=False),

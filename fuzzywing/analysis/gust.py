@@ -1,0 +1,596 @@
+r"""Gust encounter: discrete 1-cosine gust and the power-spectral (von Karman) approach.
+
+Model (paper Tables 1 and 3; PHYSICS.md "Dynamic load cases")
+--------------------------------------------------------------
+The gust condition of both examples (508 ft/s at 24,993.6 ft) is subsonic, Mach ~0.50 in the
+standard atmosphere, so piston theory does not apply. The wing is the rigid plunge ``h`` of the
+airplane (optional) plus ``n`` cantilever modes (the paper: rigid body + first bending mode), with
+subsonic strip aerodynamics at the surface points of the structural model:
+
+.. math:: \ell_p = q_\infty a A_p\left[\frac{w_g(t - \tau_p)}{V} - \frac{\dot w_p}{V}
+          - w_{x,p}\right], \qquad a = \frac{2\pi}{\sqrt{1 - M^2}},
+
+(``A_p`` the point's planform area, ``w_p`` and ``w_{x,p}`` its upward displacement and slope,
+so ``-w_x`` is the local angle of attack of the motion; Prandtl-Glauert lift slope, no
+finite-span correction, which is conservative). The lift of a point acts at the point, so the
+chordwise centre of pressure is the area centroid of the points rather than the quarter chord;
+for the beam's bending modes this does not matter. ``tau_p`` is the time at which the gust front
+reaches the leading edge of the point's strip (penetration along the span of a swept wing).
+
+Unsteady lags (default ``aero="unsteady"``): the motion-induced lift follows Wagner's function,
+the gust lift Kussner's function, in R. T. Jones's exponential approximations
+
+* Wagner: ``phi(s) = 1 - 0.165 exp(-0.0455 s) - 0.335 exp(-0.3 s)``,
+* Kussner: ``psi(s) = 1 - 0.5 exp(-0.13 s) - 0.5 exp(-s)``,
+
+with ``s = 2 V t / c`` the distance travelled in semichords of the mean aerodynamic chord
+(Bisplinghoff, Ashley & Halfman, *Aeroelasticity*, 1955, Sec. 5-6 and 5-7). They are applied to
+the generalized forces as first-order lag states (exact for a constant chord, the beam; the mean
+aerodynamic chord for the finite-element wing). Non-circulatory (apparent mass) forces are
+neglected. ``aero="quasi_steady"`` drops the lags.
+
+Discrete gust: ``w_g = (U_max/2) (1 - cos(2 pi s / L_g))``, ``0 <= s <= L_g``, with
+``L_g = length_chords`` times the mean aerodynamic chord. The linear state-space model is
+integrated exactly for a piecewise-linear input (first-order hold).
+
+Power-spectral approach: the von Karman vertical spectrum of scale ``L``, normalized to unit
+variance,
+
+.. math:: \Phi(\omega) = \frac{L}{\pi V}\,
+          \frac{1 + \tfrac{8}{3}(1.339 L\omega/V)^2}{[1 + (1.339 L\omega/V)^2]^{11/6}}
+          \quad\text{(one-sided, } \textstyle\int_0^\infty \Phi\,d\omega = 1),
+
+(MIL-F-8785C; CS-25 AMC 25.341), and ``A_bar = sqrt(int |H_sigma(omega)|^2 Phi(omega) d omega)``
+the RMS stress per unit RMS gust velocity from the frequency response of the same model. The
+design stress is ``U_sigma * A_bar`` with ``U_sigma = [gust].design_intensity``. As for the other
+load cases, stresses are increments over the 1 g flight state (docs/loads.md).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+import scipy.signal
+
+from fuzzywing.analysis._dynamics import (
+    StressRecovery,
+    batch_param,
+    batch_size,
+    modal_data,
+    stress_history,
+)
+from fuzzywing.exceptions import DomainError
+
+__all__ = [
+    "KUSSNER",
+    "VON_KARMAN_CONSTANT",
+    "WAGNER",
+    "GustModel",
+    "GustPSDResult",
+    "GustResult",
+    "discrete_gust_response",
+    "frequency_grid",
+    "gust_model",
+    "isa",
+    "lift_slope",
+    "one_minus_cosine_gust",
+    "psd_gust_response",
+    "quasi_static_gust_load",
+    "spectral_rms",
+    "von_karman_psd",
+]
+
+#: Wagner's function ``1 - sum A_j exp(-b_j s)`` (R. T. Jones 1938; Bisplinghoff et al. 1955,
+#: Eq. 5-311): pairs (A_j, b_j).
+WAGNER = ((0.165, 0.0455), (0.335, 0.3))
+#: Kussner's function ``1 - sum A_j exp(-b_j s)`` (Bisplinghoff et al. 1955, Eq. 5-379): pairs.
+KUSSNER = ((0.5, 0.13), (0.5, 1.0))
+#: The constant of the von Karman spectrum, ``Gamma(1/3) / (sqrt(pi) Gamma(5/6)) = 1.33904``,
+#: which normalizes it to unit variance (MIL-F-8785C and CS-25 AMC 25.341 print it as 1.339).
+VON_KARMAN_CONSTANT = float(math.gamma(1.0 / 3.0) / (math.sqrt(math.pi) * math.gamma(5.0 / 6.0)))
+
+# ICAO standard atmosphere (ICAO Doc 7488/3, 1993; U.S. Standard Atmosphere 1976)
+_ISA_T0 = 288.15          # sea-level temperature [K]
+_ISA_P0 = 101325.0        # sea-level pressure [Pa]
+_ISA_LAPSE = 0.0065       # tropospheric lapse rate [K/m]
+_ISA_R = 287.05287        # specific gas constant of air [J/(kg K)]
+_ISA_G = 9.80665          # gravity of the geopotential altitude [m/s^2]
+_ISA_GAMMA = 1.4
+_ISA_TROPOPAUSE = 11000.0  # [m]
+
+
+def isa(altitude: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
+    """Density [kg/m^3] and speed of sound [m/s] of the ISA at geopotential ``altitude`` [m].
+
+    Troposphere (linear temperature) and the isothermal layer up to 20 km. At 24,993.6 ft
+    (7,618 m) this gives 0.549 kg/m^3 = 1.066e-3 slug/ft^3 (Table 3 prints 0.001066 at
+    25,000 ft) and 309.7 m/s, so 508 ft/s is Mach 0.500.
+    """
+    z = np.asarray(altitude, dtype=float)
+    if np.any(~np.isfinite(z)) or np.any(z < -1000.0) or np.any(z > 20000.0):
+        raise DomainError("gust altitude must lie in [-1, 20] km for the standard atmosphere",
+                          quantity="gust.altitude")
+    zt = np.minimum(z, _ISA_TROPOPAUSE)
+    temp_t = _ISA_T0 - _ISA_LAPSE * zt
+    expo = _ISA_G / (_ISA_LAPSE * _ISA_R)
+    p = _ISA_P0 * (temp_t / _ISA_T0) ** expo
+    p = p * np.exp(-_ISA_G * (z - zt) / (_ISA_R * temp_t))
+    rho = p / (_ISA_R * temp_t)
+    return rho, np.sqrt(_ISA_GAMMA * _ISA_R * temp_t)
+
+
+def lift_slope(mach: np.ndarray | float) -> np.ndarray:
+    """Prandtl-Glauert 2-D lift slope ``2 pi / sqrt(1 - M^2)`` [1/rad] for ``0 <= M < 1``."""
+    m = np.asarray(mach, dtype=float)
+    if np.any(~np.isfinite(m)) or np.any(m < 0.0) or np.any(m >= 0.95):
+        raise DomainError("gust Mach number must lie in [0, 0.95) for subsonic strip theory",
+                          quantity="gust mach")
+    return 2.0 * np.pi / np.sqrt(1.0 - m**2)
+
+
+def quasi_static_gust_load(density: float, speed: float, slope: float, area: float,
+                           gust_velocity: float) -> float:
+    """Quasi-static lift of a restrained wing in a gust: ``rho V a S U / 2`` [N].
+
+    Parameters
+    ----------
+    density : float
+        Air density [kg/m^3].
+    speed : float
+        Flight speed [m/s].
+    slope : float
+        Lift slope [1/rad].
+    area : float
+        Planform area [m^2].
+    gust_velocity : float
+        Vertical gust velocity [m/s].
+
+    """
+    return 0.5 * density * speed * slope * area * gust_velocity
+
+
+def von_karman_psd(omega: np.ndarray, scale: float | np.ndarray,
+                   speed: float | np.ndarray) -> np.ndarray:
+    """One-sided von Karman vertical-gust spectrum of unit variance [(m/s)^2 per (rad/s) / (m/s)^2].
+
+    Parameters
+    ----------
+    omega : ndarray
+        Circular frequency [rad/s], >= 0 (broadcast against ``scale`` and ``speed``).
+    scale : float or ndarray
+        Scale of turbulence ``L`` [m].
+    speed : float or ndarray
+        Flight speed ``V`` [m/s].
+
+    """
+    om = np.asarray(omega, dtype=float)
+    sl = np.asarray(scale, dtype=float)
+    v = np.asarray(speed, dtype=float)
+    x2 = (VON_KARMAN_CONSTANT * sl * om / v) ** 2
+    return sl / (np.pi * v) * (1.0 + 8.0 / 3.0 * x2) / (1.0 + x2) ** (11.0 / 6.0)
+
+
+def spectral_rms(omega: np.ndarray, transfer: np.ndarray, psd: np.ndarray) -> np.ndarray:
+    """RMS of a response ``sqrt(int |H|^2 Phi d omega)`` by the trapezoidal rule.
+
+    Parameters
+    ----------
+    omega : ndarray (m,)
+        Increasing frequency grid [rad/s].
+    transfer : ndarray (..., m)
+        Frequency response ``H(omega)`` [response per unit input].
+    psd : ndarray (..., m)
+        One-sided input spectrum [input^2 per rad/s].
+
+    Returns
+    -------
+    ndarray (...)
+        RMS of the response [response units].
+
+    """
+    integrand = np.abs(transfer) ** 2 * psd
+    return np.sqrt(np.trapezoid(integrand, omega, axis=-1))
+
+
+@dataclass(frozen=True)
+class GustModel:
+    """Linear state-space model of the gust response, one sample per leading index.
+
+    ``s' = A s + B f_g(t)``, where ``f_g`` (n_x) is the quasi-steady gust force vector
+    ``(q a / V) sum_p A_p b_p w_g(t - tau_p)`` and ``s`` begins with the generalized coordinates
+    ``x = (h, q)`` (or ``q`` without plunge) and their rates.
+
+    Attributes
+    ----------
+    a : ndarray (B, ns, ns)
+    b : ndarray (B, ns, n_x)
+    gust_weights : ndarray (B, n_x, P)
+        ``(q a / V) A_p b_p``: f_g = gust_weights @ w_g(t - tau) [N s/m per DOF].
+    delay : ndarray (B, P)
+        Gust arrival delays ``tau_p`` [s].
+    n_x : int
+        Number of generalized coordinates.
+    rigid_body : bool
+        Whether the first coordinate is the rigid plunge.
+
+    """
+
+    a: np.ndarray
+    b: np.ndarray
+    gust_weights: np.ndarray
+    delay: np.ndarray
+    n_x: int
+    rigid_body: bool
+
+
+def _leading_edge_delay(x: np.ndarray, y: np.ndarray, speed: np.ndarray) -> np.ndarray:
+    """Gust arrival delay of each point's strip [s]: x of the foremost point of the strip / V.
+
+    A strip is the set of points within a spanwise tolerance of the point (half the mean spacing
+    of the points' stations); delays are relative to the first point reached.
+    """
+    out = np.zeros_like(x)
+    for s in range(x.shape[0]):
+        ys = y[s]
+        ptp = float(np.ptp(ys))
+        tol = 0.5 * ptp / max(np.sqrt(ys.size), 1.0) if ptp > 0 else np.inf
+        near = np.abs(ys[:, None] - ys[None, :]) <= tol
+        xle = np.where(near, x[s][None, :], np.inf).min(axis=1)
+        out[s] = (xle - xle.min()) / speed[s]
+    return out
+
+
+def gust_model(
+    *,
+    density: float | np.ndarray,
+    speed: float | np.ndarray,
+    mach: float | np.ndarray,
+    area: np.ndarray,
+    x: np.ndarray,
+    y: np.ndarray,
+    w_shapes: np.ndarray,
+    wx_shapes: np.ndarray,
+    omega: np.ndarray,
+    chord: float | np.ndarray,
+    mass: float | np.ndarray | None = None,
+    coupling: np.ndarray | None = None,
+    damping: float | np.ndarray = 0.0,
+    aero: str = "unsteady",
+) -> GustModel:
+    """Assemble the gust state-space model from modal data at the surface points.
+
+    Parameters
+    ----------
+    density, speed, mach : float or ndarray (B,)
+        Air density [kg/m^3], flight speed [m/s], Mach number [-] of the gust condition.
+    area, x, y : ndarray (B, P)
+        Planform area [m^2], chordwise position [m] and span station [m] of the points.
+    w_shapes, wx_shapes : ndarray (B, P, n)
+        Mode values at the points: upward displacement [m] and slope dw/dx [1/m] per unit modal
+        coordinate.
+    omega : ndarray (B, n) or (n,)
+        Natural frequencies [rad/s], > 0 (a restrained "rigid" wing is a mode of its spring).
+    chord : float or ndarray (B,)
+        Reference (mean aerodynamic) chord [m] of the reduced time.
+    mass, coupling : optional
+        Total mass in rigid plunge [kg] and modal participation ``Phi^T M r`` (B, n); with
+        ``mass`` the rigid plunge is a coordinate, without it the wing is clamped.
+    damping : float or ndarray (B,)
+        Structural modal damping ratio [-].
+    aero : {"unsteady", "quasi_steady"}
+        Wagner/Kussner lags or none.
+
+    Raises
+    ------
+    DomainError
+        On non-positive density, speed, chord, area sum, mass or frequencies, or a bad ``aero``.
+
+    """
+    if aero not in ("unsteady", "quasi_steady"):
+        raise DomainError(f"unknown gust aerodynamics {aero!r}; available: quasi_steady, "
+                          "unsteady", quantity="aero")
+    area = np.atleast_2d(np.asarray(area, dtype=float))
+    n = np.shape(omega)[-1]
+    b = batch_size(density, speed, mach, chord, mass, damping, area,
+                   None if np.ndim(omega) < 2 else omega)
+    rho = batch_param("density", density, b, positive=True)
+    v = batch_param("speed", speed, b, positive=True)
+    slope = lift_slope(batch_param("mach", mach, b, nonnegative=True))
+    cref = batch_param("chord", chord, b, positive=True)
+    zeta = batch_param("damping", damping, b, nonnegative=True)
+    om = modal_data("omega", omega, b, n, positive=True)
+    area = np.broadcast_to(area, (b, area.shape[-1]))
+    if np.any(~np.isfinite(area)) or np.any(area < 0) or np.any(area.sum(axis=1) <= 0):
+        raise DomainError("point areas must be >= 0 with a positive sum", quantity="area")
+    x = np.broadcast_to(np.asarray(x, float), area.shape)
+    y = np.broadcast_to(np.asarray(y, float), area.shape)
+    w_shapes = np.broadcast_to(np.asarray(w_shapes, float), area.shape + (n,))
+    wx_shapes = np.broadcast_to(np.asarray(wx_shapes, float), area.shape + (n,))
+    rigid = mass is not None
+    nx = n + int(rigid)
+    # b_p (downwash of the motion) and s_p (slope) per generalized coordinate
+    bp = np.concatenate([np.ones(area.shape + (1,)), w_shapes], axis=2) if rigid else w_shapes
+    sp = np.concatenate([np.zeros(area.shape + (1,)), wx_shapes], axis=2) if rigid else wx_shapes
+    qa = 0.5 * rho * v**2 * slope  # q a [Pa/rad]
+    d_aero = (qa / v)[:, None, None] * np.einsum("bp,bpi,bpj->bij", area, bp, bp)
+    k_aero = qa[:, None, None] * np.einsum("bp,bpi,bpj->bij", area, bp, sp)
+    gust_w = (qa / v)[:, None, None] * np.einsum("bp,bpi->bip", area, bp)
+    # structural matrices in (h, q) or q
+    m = np.zeros((b, nx, nx))
+    k = np.zeros((b, nx, nx))
+    c = np.zeros((b, nx, nx))
+    i0 = int(rigid)
+    idx = np.arange(i0, nx)
+    m[:, idx, idx] = 1.0
+    k[:, idx, idx] = om**2
+    c[:, idx, idx] = 2.0 * zeta[:, None] * om
+    if rigid:
+        mt = batch_param("mass", mass, b, positive=True)
+        cp = modal_data("coupling", np.zeros(n) if coupling is None else coupling, b, n)
+        if np.any(np.einsum("bi,bi->b", cp, cp) >= mt):
+            raise DomainError("mass must exceed the wing's modal participation sum(L_i^2)",
+                              quantity="mass")
+        m[:, 0, 0] = mt
+        m[:, 0, 1:] = cp
+        m[:, 1:, 0] = cp
+    minv = np.linalg.inv(m)
+    lags_w = WAGNER if aero == "unsteady" else ()
+    lags_k = KUSSNER if aero == "unsteady" else ()
+    nl = len(lags_w) + len(lags_k)
+    ns = 2 * nx + nl * nx
+    a = np.zeros((b, ns, ns))
+    bmat = np.zeros((b, ns, nx))
+    eye = np.eye(nx)
+    a[:, :nx, nx:2 * nx] = eye
+    # quasi-steady motion force F_qs = -K_a x - D_a x'  as a row block on the state (x, x')
+    fqs = np.concatenate([-k_aero, -d_aero], axis=2)  # (b, nx, 2nx)
+    w0 = 1.0 - sum(aj for aj, _ in lags_w)
+    k0 = 1.0 - sum(aj for aj, _ in lags_k)
+    # accelerations: M x'' = -K x - C x' + F_motion + F_gust
+    acc = np.concatenate([-k, -c], axis=2) + w0 * fqs
+    a[:, nx:2 * nx, :2 * nx] = minv @ acc
+    bmat[:, nx:2 * nx] = k0 * minv
+    rate = 2.0 * v / cref  # [1/s] per unit b_j of the reduced time s = 2 V t / c
+    col = 2 * nx
+    for aj, bj in lags_w:
+        blk = slice(col, col + nx)
+        a[:, nx:2 * nx, blk] = aj * minv
+        a[:, blk, :2 * nx] = (bj * rate)[:, None, None] * fqs
+        a[:, blk, blk] = -(bj * rate)[:, None, None] * eye
+        col += nx
+    for aj, bj in lags_k:
+        blk = slice(col, col + nx)
+        a[:, nx:2 * nx, blk] = aj * minv
+        bmat[:, blk] = (bj * rate)[:, None, None] * eye
+        a[:, blk, blk] = -(bj * rate)[:, None, None] * eye
+        col += nx
+    return GustModel(a=a, b=bmat, gust_weights=gust_w, delay=_leading_edge_delay(x, y, v),
+                     n_x=nx, rigid_body=rigid)
+
+
+@dataclass(frozen=True)
+class GustResult:
+    """Time histories of a discrete-gust encounter (batch axis first, SI units).
+
+    Attributes
+    ----------
+    t : ndarray (B, k)
+        Times [s] (the gust front reaches the first strip at 0).
+    gust_velocity : ndarray (B, k)
+        Gust velocity at the first strip [m/s].
+    plunge : ndarray (B, k)
+        Rigid plunge [m] (0 for a clamped wing).
+    modal : ndarray (B, n, k)
+        Modal coordinates [kg^(1/2) m].
+    stress : ndarray (B, k)
+        Stress magnitude [Pa]. max_stress : ndarray (B,) its maximum over time [Pa].
+
+    """
+
+    t: np.ndarray
+    gust_velocity: np.ndarray
+    plunge: np.ndarray
+    modal: np.ndarray
+    stress: np.ndarray
+    max_stress: np.ndarray
+
+
+def one_minus_cosine_gust(s: np.ndarray, u_max: np.ndarray | float, length: np.ndarray | float
+                          ) -> np.ndarray:
+    """Gust velocity ``(U/2)(1 - cos(2 pi s / L_g))`` for ``0 <= s <= L_g``, else 0 [m/s]."""
+    s = np.asarray(s, dtype=float)
+    inside = (s >= 0.0) & (s <= length)
+    return np.where(inside, 0.5 * u_max * (1.0 - np.cos(2.0 * np.pi * s / length)), 0.0)
+
+
+def discrete_gust_response(model: GustModel, *, speed: float | np.ndarray,
+                           u_max: float | np.ndarray, gust_length: float | np.ndarray,
+                           stress: StressRecovery | None = None, duration: float | None = None,
+                           n_out: int = 801) -> GustResult:
+    """Response to a discrete 1-cosine gust, exact for the sampled (piecewise-linear) input.
+
+    Parameters
+    ----------
+    model : GustModel
+        From :func:`gust_model`.
+    speed : float or ndarray (B,)
+        Flight speed [m/s].
+    u_max : float or ndarray (B,)
+        Maximum gust velocity [m/s] (upward positive).
+    gust_length : float or ndarray (B,)
+        Gust length ``L_g`` [m], > 0.
+    stress : StressRecovery, optional
+        Stress recovery of the modal coordinates.
+    duration : float, optional
+        Simulated time [s]; default: the gust crossing the wing plus two periods of the slowest
+        elastic mode.
+    n_out : int
+        Output samples (also the hold steps of the input).
+
+    """
+    b = model.a.shape[0]
+    v = batch_param("speed", speed, b, positive=True)
+    um = batch_param("u_max", u_max, b)
+    lg = batch_param("gust_length", gust_length, b, positive=True)
+    if duration is None:
+        lam = np.linalg.eigvals(model.a)
+        slow = np.abs(lam[np.abs(lam) > 1e-9]).min() if np.any(np.abs(lam) > 1e-9) else 1.0
+        duration = float(np.max((lg / v) + model.delay.max(axis=1))
+                         + 2.0 * 2.0 * np.pi / max(float(slow), 1e-3))
+        duration = min(duration, float(np.max(lg / v + model.delay.max(axis=1))) + 10.0)
+    dur = batch_param("duration", duration, 1, positive=True)[0]
+    if n_out < 3:
+        raise DomainError("n_out must be at least 3", quantity="n_out")
+    t = np.linspace(0.0, dur, n_out)
+    dt = t[1] - t[0]
+    nx = model.n_x
+    x_out = np.zeros((b, nx, n_out))
+    for s in range(b):
+        wg = one_minus_cosine_gust(v[s] * (t[None, :] - model.delay[s][:, None]), um[s], lg[s])
+        f = model.gust_weights[s] @ wg  # (nx, k)
+        states = _foh_response(model.a[s], model.b[s], f, dt)
+        x_out[s] = states[:nx]
+    rigid = model.rigid_body
+    q = x_out[:, int(rigid):, :]
+    sig = np.zeros((b, n_out)) if stress is None else stress_history(stress, q)
+    wg0 = one_minus_cosine_gust(v[:, None] * t[None, :], um[:, None], lg[:, None])
+    return GustResult(t=np.broadcast_to(t, (b, n_out)).copy(), gust_velocity=wg0,
+                      plunge=x_out[:, 0, :] if rigid else np.zeros((b, n_out)), modal=q,
+                      stress=sig, max_stress=sig.max(axis=1))
+
+
+def _foh_response(a: np.ndarray, bmat: np.ndarray, u: np.ndarray, dt: float) -> np.ndarray:
+    """States of ``s' = A s + B u`` from rest for ``u`` (m, k) linear between samples.
+
+    The first-order-hold discretization comes from one matrix exponential of the augmented
+    matrix ``[[A, B, 0], [0, 0, I/dt], [0, 0, 0]] dt`` (exact for piecewise-linear input); the
+    recursion runs per eigenvalue with ``lfilter`` when ``A_d`` is well diagonalizable.
+    """
+    ns, m = a.shape[0], bmat.shape[1]
+    big = np.zeros((ns + 2 * m, ns + 2 * m))
+    big[:ns, :ns] = a * dt
+    big[:ns, ns:ns + m] = bmat * dt
+    big[ns:ns + m, ns + m:] = np.eye(m)
+    e = scipy.linalg.expm(big)
+    ad = e[:ns, :ns]
+    g1 = e[:ns, ns:ns + m]
+    g2 = e[:ns, ns + m:]
+    # s_{k+1} = Ad s_k + (G1 - G2) u_k + G2 u_{k+1}
+    drive = (g1 - g2) @ u[:, :-1] + g2 @ u[:, 1:]
+    k = u.shape[1]
+    lam, vec = np.linalg.eig(ad)
+    out = np.zeros((ns, k))
+    if np.linalg.cond(vec) < 1e8:
+        gd = np.linalg.solve(vec, drive)
+        xi = np.zeros((ns, k), dtype=complex)
+        for j, lj in enumerate(lam):
+            xi[j, 1:] = scipy.signal.lfilter([1.0], [1.0, -lj], gd[j])
+        out = (vec @ xi).real
+    else:  # pragma: no cover - defective A_d (repeated eigenvalues): plain recursion
+        for i in range(k - 1):
+            out[:, i + 1] = ad @ out[:, i] + drive[:, i]
+    return out
+
+
+@dataclass(frozen=True)
+class GustPSDResult:
+    """Power-spectral gust response (batch axis first, SI units).
+
+    Attributes
+    ----------
+    omega : ndarray (m,)
+        Frequency grid [rad/s].
+    stress_response : ndarray (B, S, m)
+        Stress per unit gust velocity at each stress point, ``H_sigma(omega)`` [Pa s/m].
+    a_bar : ndarray (B,)
+        RMS stress per unit RMS gust velocity, the largest over the stress points [Pa s/m].
+    design_stress : ndarray (B,)
+        ``U_sigma * a_bar`` [Pa].
+
+    """
+
+    omega: np.ndarray
+    stress_response: np.ndarray
+    a_bar: np.ndarray
+    design_stress: np.ndarray
+
+
+def frequency_grid(omega_modes: np.ndarray, omega_max: float, n_base: int = 400,
+                   n_peak: int = 80, damping: float = 0.02,
+                   omega_min: float | None = None) -> np.ndarray:
+    """Return a frequency grid [rad/s] > 0: log-spaced, and dense near each mode.
+
+    ``omega_min`` (default ``1e-4`` times the lowest mode) is the first point.
+    """
+    om = np.unique(np.asarray(omega_modes, float).ravel())
+    om = om[om > 0]
+    lo = omega_min if omega_min is not None else 1e-4 * (om.min() if om.size else 1.0)
+    base = np.geomspace(lo, omega_max, n_base)  # omega = 0 is singular with a free plunge
+    peaks = [w * (1.0 + np.linspace(-8, 8, n_peak) * max(damping, 0.005)) for w in om]
+    grid = np.concatenate([base, *peaks]) if peaks else base
+    return np.unique(grid[(grid >= 0) & (grid <= omega_max)])
+
+
+def psd_gust_response(model: GustModel, *, speed: float | np.ndarray, scale: float | np.ndarray,
+                      intensity: float | np.ndarray, stress_coeff: np.ndarray,
+                      omega: np.ndarray | None = None) -> GustPSDResult:
+    """RMS stress per unit RMS gust velocity (von Karman) and the design stress.
+
+    Parameters
+    ----------
+    model : GustModel
+        From :func:`gust_model`.
+    speed : float or ndarray (B,)
+        Flight speed [m/s].
+    scale : float or ndarray (B,)
+        Scale of turbulence ``L`` [m] (Table 1: 2,500 ft).
+    intensity : float or ndarray (B,)
+        Design RMS gust velocity ``U_sigma`` [m/s].
+    stress_coeff : ndarray (B, n) or (B, S, n)
+        Signed stress per unit modal coordinate at S stress points [Pa].
+    omega : ndarray, optional
+        Frequency grid [rad/s]; default :func:`frequency_grid` to 20 times the highest mode
+        (the response falls as omega^-2 above it and the spectrum as omega^-5/3).
+
+    """
+    b = model.a.shape[0]
+    v = batch_param("speed", speed, b, positive=True)
+    sc = batch_param("scale", scale, b, positive=True)
+    us = batch_param("intensity", intensity, b, nonnegative=True)
+    c = np.asarray(stress_coeff, dtype=float)
+    if c.ndim == 2:
+        c = c[:, None, :]
+    nx = model.n_x
+    nq = nx - int(model.rigid_body)
+    c = np.broadcast_to(c, (b, c.shape[1], nq))
+    if omega is None:
+        lam = np.linalg.eigvals(model.a)
+        wmax = float(np.abs(lam.imag).max()) if lam.size else 1.0
+        # from well below the spectrum's corner V / (1.339 L), where it is flat
+        omega = frequency_grid(np.abs(lam.imag), max(20.0 * wmax, 1.0),
+                               omega_min=1e-3 * float(np.min(v / sc)))
+    om = np.asarray(omega, dtype=float)
+    if om.ndim != 1 or np.any(np.diff(om) <= 0) or om[0] < 0:
+        raise DomainError("omega must be an increasing grid of frequencies >= 0", quantity="omega")
+    ns = model.a.shape[1]
+    hresp = np.zeros((b, c.shape[1], om.size), dtype=complex)
+    eye = np.eye(ns)
+    for s in range(b):
+        # unit gust at the first strip: w_g,p = exp(-i omega tau_p)
+        phase = np.exp(-1j * np.outer(om, model.delay[s]))  # (m, P)
+        fg = phase @ model.gust_weights[s].T  # (m, nx)
+        rhs = fg @ model.b[s].T  # (m, ns)
+        lhs = 1j * om[:, None, None] * eye[None] - model.a[s][None]
+        states = np.linalg.solve(lhs, rhs[:, :, None])[:, :, 0]  # (m, ns)
+        q = states[:, int(model.rigid_body):nx]  # (m, nq)
+        hresp[s] = c[s] @ q.T
+    # the band [0, omega_0] with the response and spectrum of omega_0 (both flat there)
+    om_ext = np.concatenate([[0.0], om]) if om[0] > 0 else om
+    h_ext = np.concatenate([hresp[:, :, :1], hresp], axis=2) if om[0] > 0 else hresp
+    psd = von_karman_psd(om_ext[None, :], sc[:, None], v[:, None])  # (B, m)
+    rms = spectral_rms(om_ext, h_ext, psd[:, None, :])  # (B, S)
+    a_bar = rms.max(axis=1)
+    return GustPSDResult(omega=om, stress_response=hresp, a_bar=a_bar, design_stress=us * a_bar)

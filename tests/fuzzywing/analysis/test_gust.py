@@ -1,0 +1,161 @@
+"""Gust: atmosphere, spectrum, quasi-static limit, single-DOF PSD closed forms, bad input."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from fuzzywing.analysis.gust import (
+    VON_KARMAN_CONSTANT,
+    discrete_gust_response,
+    gust_model,
+    isa,
+    lift_slope,
+    psd_gust_response,
+    quasi_static_gust_load,
+    spectral_rms,
+    von_karman_psd,
+)
+from fuzzywing.exceptions import DomainError
+from fuzzywing.units import ureg
+
+ALT = ureg.Quantity(24993.6, "ft").to("m").magnitude   # Tables 1 and 3, gust altitude
+SPEED = ureg.Quantity(508, "ft/s").to("m/s").magnitude  # Tables 1 and 3, forward velocity
+SCALE = ureg.Quantity(2500, "ft").to("m").magnitude     # Tables 1 and 3, scale of turbulence
+
+
+def test_standard_atmosphere_at_the_gust_altitude():
+    rho, a = isa(ALT)
+    # Table 3 prints 0.001066 lb-s^2/ft^4 at 25,000 ft (ISA); 1 slug/ft^3 = 515.379 kg/m^3
+    assert float(rho) == pytest.approx(0.001066 * 515.379, rel=2e-3)
+    # so 508 ft/s is Mach 0.50 (PHYSICS.md: "about M 0.49")
+    assert SPEED / float(a) == pytest.approx(0.500, abs=2e-3)
+    # sea level: 1.225 kg/m^3 and 340.29 m/s (ICAO Doc 7488)
+    rho0, a0 = isa(0.0)
+    assert float(rho0) == pytest.approx(1.225, rel=1e-4)
+    assert float(a0) == pytest.approx(340.294, rel=1e-5)
+
+
+def test_von_karman_spectrum_has_unit_variance():
+    # with u = 1.339 L omega / V the integral is (1/(1.339 pi)) int (1 + 8u^2/3)/(1+u^2)^(11/6) du
+    # = (B(1/2, 4/3) + 8/3 B(3/2, 1/3)) / (2 * 1.339 pi) (Euler's Beta integral) = 1
+    from scipy.special import beta
+
+    assert VON_KARMAN_CONSTANT == pytest.approx(1.339, abs=1e-3)  # MIL-F-8785C's rounding
+    unit = (beta(0.5, 4 / 3) + 8 / 3 * beta(1.5, 1 / 3)) / (2 * VON_KARMAN_CONSTANT * np.pi)
+    assert unit == pytest.approx(1.0, rel=1e-12)
+    u = np.geomspace(1e-3, 1e3, 5)
+    w = u * SPEED / (VON_KARMAN_CONSTANT * SCALE)
+    expected = SCALE / (np.pi * SPEED) * (1 + 8 / 3 * u**2) / (1 + u**2) ** (11 / 6)
+    np.testing.assert_allclose(von_karman_psd(w, SCALE, SPEED), expected, rtol=1e-12)
+    total = sum(quad(lambda x: float(von_karman_psd(x, SCALE, SPEED)), lo, hi, limit=200)[0]
+                for lo, hi in ((0, 1), (1, 1e3), (1e3, 1e6)))
+    assert total == pytest.approx(1.0, abs=1e-4)  # the omega^-5/3 tail beyond 1e6 rad/s
+
+
+def _restrained_dof(aero: str, k: float = 1e6, m: float = 100.0, area: float = 10.0):
+    """A rigid wing on a spring (one DOF, clamped: no plunge), unit-mass-normalized shape."""
+    rho, a = isa(ALT)
+    pts = 4
+    gm = gust_model(density=rho, speed=SPEED, mach=SPEED / a, area=np.full((1, pts), area / pts),
+                    x=np.linspace(0.0, 1.0, pts)[None], y=np.zeros((1, pts)),
+                    w_shapes=np.full((1, pts, 1), 1 / np.sqrt(m)), wx_shapes=np.zeros((1, pts, 1)),
+                    omega=[np.sqrt(k / m)], chord=1.0, aero=aero)
+    spring_stress = np.array([[k / np.sqrt(m)]])  # "stress" = spring force per unit q
+    return gm, spring_stress, float(rho), float(a)
+
+
+@pytest.mark.parametrize("aero", ["quasi_steady", "unsteady"])
+def test_long_gust_approaches_the_quasi_static_load(aero):
+    gm, coef, rho, a = _restrained_dof(aero)
+    qs = quasi_static_gust_load(rho, SPEED, float(lift_slope(SPEED / a)), 10.0, 3.0)
+    ratios = []
+    for lg in (100.0, 1000.0, 10000.0):
+        res = discrete_gust_response(gm, speed=SPEED, u_max=3.0, gust_length=lg, stress=coef,
+                                     n_out=4001)
+        ratios.append(res.max_stress[0] / qs)
+    dev = np.abs(np.array(ratios) - 1.0)
+    assert dev[2] < 1e-4 and dev[0] > dev[1] > dev[2]
+
+
+def test_kussner_lag_lowers_the_peak_of_a_short_gust():
+    qs_model, coef, *_ = _restrained_dof("quasi_steady")
+    un_model, *_ = _restrained_dof("unsteady")
+    kw = dict(speed=SPEED, u_max=3.0, gust_length=3.0, stress=coef, n_out=4001)
+    assert discrete_gust_response(un_model, **kw).max_stress[0] < \
+        discrete_gust_response(qs_model, **kw).max_stress[0]
+
+
+def test_spectral_rms_of_a_single_dof_oscillator_in_white_noise():
+    # x'' + 2 z w x' + w^2 x = f/m, one-sided white force spectrum G0:
+    # sigma_x^2 = pi G0 / (4 z w^3 m^2) (Crandall & Mark, Random Vibration, 1963)
+    m, w, z, g0 = 2.0, 10.0, 0.02, 3.0
+    om = np.concatenate([np.linspace(0, 9, 2000), np.linspace(9, 11, 20000)[1:],
+                         np.linspace(11, 1e4, 200000)[1:]])
+    h = 1.0 / (m * (w**2 - om**2 + 2j * z * w * om))
+    exact = np.sqrt(np.pi * g0 / (4 * z * w**3 * m**2))
+    assert float(spectral_rms(om, h, np.full_like(om, g0))) == pytest.approx(exact, rel=1e-4)
+
+
+@pytest.mark.parametrize("aero", ["quasi_steady"])
+def test_psd_of_a_single_dof_matches_its_closed_form_transfer(aero):
+    # quasi-steady strip theory on a restrained rigid wing:
+    # m x'' + (rho V a S / 2) x' + k x = (rho V a S / 2) w_g  (aerodynamic damping only)
+    k, m, area = 1e6, 100.0, 10.0
+    gm, coef, rho, a = _restrained_dof(aero, k=k, m=m, area=area)
+    res = psd_gust_response(gm, speed=SPEED, scale=SCALE, intensity=3.0, stress_coeff=coef)
+    d = 0.5 * rho * SPEED * float(lift_slope(SPEED / a)) * area
+
+    def integrand(w):
+        hx = d / (k - m * w**2 + 1j * w * d)  # spring force k x per unit gust velocity
+        return abs(k * hx) ** 2 * float(von_karman_psd(w, SCALE, SPEED))
+
+    w0 = np.sqrt(k / m)
+    parts = [quad(integrand, lo, hi, limit=400)[0]
+             for lo, hi in ((0, 0.5 * w0), (0.5 * w0, 2 * w0), (2 * w0, np.inf))]
+    exact = np.sqrt(sum(parts))
+    assert res.a_bar[0] == pytest.approx(exact, rel=2e-3)
+    assert res.design_stress[0] == pytest.approx(3.0 * res.a_bar[0], rel=1e-12)
+    # low-frequency limit of the response: the quasi-static gust load
+    assert abs(res.stress_response[0, 0, 0]) == pytest.approx(d, rel=1e-3)
+
+
+def test_free_plunge_alleviates_the_gust_load():
+    # the same spring wing mounted on a free airplane: the plunge relieves the load
+    rho, a = isa(ALT)
+    pts, m, k, area = 4, 100.0, 1e6, 10.0
+    common = dict(density=rho, speed=SPEED, mach=SPEED / a, area=np.full((1, pts), area / pts),
+                  x=np.linspace(0.0, 1.0, pts)[None], y=np.zeros((1, pts)),
+                  w_shapes=np.full((1, pts, 1), 1 / np.sqrt(m)), wx_shapes=np.zeros((1, pts, 1)),
+                  omega=[np.sqrt(k / m)], chord=1.0)
+    coef = np.array([[k / np.sqrt(m)]])
+    clamped = gust_model(**common)
+    free = gust_model(mass=500.0, coupling=[np.sqrt(m)], **common)
+    kw = dict(speed=SPEED, u_max=3.0, gust_length=30.0, stress=coef, n_out=4001)
+    assert discrete_gust_response(free, **kw).max_stress[0] < \
+        discrete_gust_response(clamped, **kw).max_stress[0]
+
+
+@pytest.mark.parametrize("bad,quantity", [
+    ({"density": 0.0}, "density"),
+    ({"mach": 0.97}, "gust mach"),
+    ({"omega": [0.0]}, "omega"),
+    ({"aero": "theodorsen"}, "aero"),
+    ({"mass": -3.0}, "mass"),
+])
+def test_bad_input_names_the_quantity(bad, quantity):
+    kw = dict(density=0.55, speed=SPEED, mach=0.5, area=np.ones((1, 2)), x=np.zeros((1, 2)),
+              y=np.zeros((1, 2)), w_shapes=np.ones((1, 2, 1)), wx_shapes=np.zeros((1, 2, 1)),
+              omega=[10.0], chord=1.0)
+    kw.update(bad)
+    with pytest.raises(DomainError) as err:
+        gust_model(**kw)
+    assert err.value.quantity == quantity
+
+
+def test_bad_gust_length():
+    gm, coef, *_ = _restrained_dof("quasi_steady")
+    with pytest.raises(DomainError) as err:
+        discrete_gust_response(gm, speed=SPEED, u_max=3.0, gust_length=0.0, stress=coef)
+    assert err.value.quantity == "gust_length"

@@ -1,0 +1,129 @@
+"""Taxiing: single-DOF closed form over a 1-cosine bump, time-step convergence, the two paths."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from fuzzywing.analysis.runway import OneMinusCosineBump
+from fuzzywing.analysis.taxiing import GearData, taxi_response
+from fuzzywing.exceptions import DomainError
+
+HEIGHT, LENGTH, SPEED = 0.03, 6.0, 0.6096  # bump 0.1 ft x 20 ft at 2 ft/s (docs/loads.md)
+FAR = 1e4  # a main gear this far behind never reaches the bump within the run
+M_AIR, M1, M2, K1, K2 = 8000.0, 300.0, 100.0, 1.0e5, 2.0e4
+
+
+def _sdof(h: float, duration: float = 14.0, **extra):
+    """Heave on both tires, only the nose gear crossing the bump: one DOF."""
+    big = 1e9  # friction so large that the oleos stay locked
+    kw = dict(airframe_mass=M_AIR, main=GearData(M1, K1, 3e4, big), nose=GearData(M2, K2, 3e3, big),
+              speed=SPEED, gear_distance=FAR, profile=OneMinusCosineBump(HEIGHT, LENGTH),
+              time_step=h, duration=duration)
+    kw.update(extra)
+    return taxi_response(**kw)
+
+
+def _sdof_exact(t: np.ndarray) -> np.ndarray:
+    """Closed form: M z'' + (k1 + k2) z = k2 r(v t), r the 1-cosine bump, from rest."""
+    m = M_AIR + M1 + M2
+    w2 = (K1 + K2) / m
+    kap = K2 / m
+    big_w = 2 * np.pi * SPEED / LENGTH
+    tb = LENGTH / SPEED
+
+    def during(tt):
+        return 0.5 * kap * HEIGHT * (1 / w2 - np.cos(big_w * tt) / (w2 - big_w**2)
+                                     + (1 / (w2 - big_w**2) - 1 / w2) * np.cos(np.sqrt(w2) * tt))
+
+    def rate(tt):
+        w = np.sqrt(w2)
+        return 0.5 * kap * HEIGHT * (big_w * np.sin(big_w * tt) / (w2 - big_w**2)
+                                     - w * (1 / (w2 - big_w**2) - 1 / w2) * np.sin(w * tt))
+
+    z = np.where(t <= tb, during(np.minimum(t, tb)), 0.0)
+    z0, v0 = during(tb), rate(tb)
+    w = np.sqrt(w2)
+    after = z0 * np.cos(w * (t - tb)) + v0 / w * np.sin(w * (t - tb))
+    return np.where(t <= tb, z, after)
+
+
+def test_single_dof_over_bump_matches_closed_form():
+    res = _sdof(0.002)
+    exact = _sdof_exact(res.t)
+    assert res.locked[0]
+    err = np.abs(res.heave[0] - exact).max() / np.abs(exact).max()
+    assert err < 2e-4  # trapezoidal rule at dt = 0.002 s, omega ~ 3.5 rad/s: O((w dt)^2)
+
+
+def test_time_step_convergence_rate_is_two():
+    errs = []
+    for h in (0.02, 0.01, 0.005):
+        res = _sdof(h)
+        errs.append(np.abs(res.heave[0] - _sdof_exact(res.t)).max())
+    rates = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    np.testing.assert_allclose(rates, 2.0, atol=0.1)  # second-order trapezoidal rule
+
+
+def _airplane(h: float, friction: float, method: str = "auto", **extra):
+    kw = dict(airframe_mass=8800.0, main=GearData(326.0, 1.25e6, 29000.0, friction),
+              nose=GearData(80.0, 8.75e4, 1750.0, 0.3 * friction), speed=SPEED,
+              gear_distance=6.096, profile=OneMinusCosineBump(HEIGHT, LENGTH), time_step=h,
+              omega=[30.0, 80.0, 180.0], coupling=[20.0, 0.0, 8.0], gear_shape=[0.005, 0.0, 0.01],
+              damping=0.025, stress=np.array([[1e6, 0.0, 5e6]]), method=method, duration=14.0)
+    kw.update(extra)
+    return taxi_response(**kw)
+
+
+def test_linear_and_stepwise_paths_agree_while_locked():
+    lin = _airplane(0.002, 1e9, method="linear")
+    step = _airplane(0.002, 1e9, method="stepwise")
+    assert lin.locked[0] and step.locked[0]
+    np.testing.assert_allclose(step.modal, lin.modal, rtol=0, atol=1e-9 * np.abs(lin.modal).max())
+    assert step.max_stress[0] == pytest.approx(lin.max_stress[0], rel=1e-8)
+
+
+def test_friction_limit_is_respected_when_exceeded():
+    friction = 500.0
+    lin = _airplane(0.002, friction, method="linear")
+    assert np.abs(lin.oleo_force[0, 0]).max() > friction  # the locked solution is not admissible
+    auto = _airplane(0.002, friction)
+    assert not auto.locked[0]
+    assert np.abs(auto.oleo_force[0, 0]).max() <= friction * (1 + 1e-9)
+    assert np.abs(auto.oleo_force[0, 1]).max() <= 0.3 * friction * (1 + 1e-9)
+    # the sliding oleo limits the force the gear passes to the wing
+    assert auto.max_stress[0] < lin.max_stress[0]
+
+
+def test_stepwise_converges_with_time_step():
+    ref = _airplane(0.0005, 500.0)
+    errs = []
+    for h in (0.004, 0.002, 0.001):
+        res = _airplane(h, 500.0)
+        errs.append(abs(res.max_stress[0] - ref.max_stress[0]))
+    assert errs[2] < errs[1] < errs[0]
+    assert np.log2(errs[0] / errs[2]) / 2 > 0.8  # at least first order through the stick-slip
+
+
+def test_tire_leaves_the_ground_over_a_tall_bump():
+    res = _sdof(0.002, duration=12.0, profile=OneMinusCosineBump(2.0, 3.0), speed=3.0,
+                nose=GearData(M2, K2, 500.0, 1e9))
+    assert not res.locked[0]
+    assert res.tire_force[0, 1].min() == pytest.approx(0.0, abs=1e-6)
+    assert np.all(res.tire_force >= -1e-6)
+
+
+@pytest.mark.parametrize("bad,quantity", [
+    ({"airframe_mass": -1.0}, "airframe_mass"),
+    ({"main": GearData(M1, 0.0, 3e4, 1e3)}, "main tire stiffness"),
+    ({"nose": GearData(-5.0, K2, 3e3, 1e3)}, "nose gear mass"),
+    ({"duration": 0.0}, "duration"),
+    ({"time_step": -0.002}, "time_step"),
+    ({"profile": lambda x: np.full_like(x, np.nan)}, "runway profile"),
+    ({"omega": [0.0], "coupling": [1.0], "gear_shape": [0.0]}, "omega"),
+    ({"method": "euler"}, "method"),
+])
+def test_bad_input_names_the_quantity(bad, quantity):
+    with pytest.raises(DomainError) as err:
+        _sdof(0.002, **bad)
+    assert err.value.quantity == quantity
