@@ -1,3 +1,80 @@
-"""uncertainty: intervals, fuzzy numbers, Monte Carlo and propagation of uncertain inputs."""
+"""uncertainty: intervals, fuzzy numbers, Monte Carlo and propagation of uncertain inputs.
 
-__all__: list[str] = []
+The package knows nothing of wings. Its parts:
+
+* :class:`Interval`: rigorous, outward-rounded, numpy-vectorized interval arithmetic.
+* :class:`TriangularFuzzy`, :class:`TrapezoidalFuzzy`, :class:`PiecewiseLinearFuzzy`: fuzzy
+  numbers with alpha-cuts and membership.
+* :func:`propagate_interval` and the method registry of :mod:`uncertainty.propagation`
+  ("arithmetic", "vertex", "sensitivity", "transformation", "optimization", "sampling", "auto").
+* :func:`propagate` with the modes :class:`Deterministic`, :class:`MonteCarlo` and
+  :class:`FuzzyAlphaCut`.
+"""
+
+from .exceptions import (
+    FuzzyNumberError,
+    InputError,
+    IntervalDomainError,
+    IntervalError,
+    ModelOutputError,
+    PropagationError,
+    UncertaintyError,
+    UnknownNameError,
+)
+from .fuzzy import FuzzyNumber, PiecewiseLinearFuzzy, TrapezoidalFuzzy, TriangularFuzzy
+from .interval import Interval, as_interval
+from .model import Evaluator
+from .modes import (
+    MODES,
+    Deterministic,
+    DeterministicResult,
+    FuzzyAlphaCut,
+    FuzzyResult,
+    MonteCarlo,
+    propagate,
+)
+from .montecarlo import Estimate, MonteCarloResult, ProbabilityEstimate
+from .propagation import (
+    BoundKind,
+    Box,
+    IntervalResult,
+    available_methods,
+    get_method,
+    propagate_interval,
+    register_method,
+)
+
+__all__ = [
+    "MODES",
+    "BoundKind",
+    "Box",
+    "Deterministic",
+    "DeterministicResult",
+    "Estimate",
+    "Evaluator",
+    "FuzzyAlphaCut",
+    "FuzzyNumber",
+    "FuzzyNumberError",
+    "FuzzyResult",
+    "InputError",
+    "Interval",
+    "IntervalDomainError",
+    "IntervalError",
+    "IntervalResult",
+    "ModelOutputError",
+    "MonteCarlo",
+    "MonteCarloResult",
+    "PiecewiseLinearFuzzy",
+    "ProbabilityEstimate",
+    "PropagationError",
+    "TrapezoidalFuzzy",
+    "TriangularFuzzy",
+    "UncertaintyError",
+    "UnknownNameError",
+    "as_interval",
+    "available_methods",
+    "get_method",
+    "propagate",
+    "propagate_interval",
+    "register_method",
+]

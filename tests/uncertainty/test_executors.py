@@ -1,0 +1,74 @@
+"""Same seed, same results: serial, thread pool and a Dask LocalCluster with 2 workers."""
+
+from __future__ import annotations
+
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+from conftest import cantilever
+from scipy import stats
+
+from uncertainty import FuzzyAlphaCut, InputError, MonteCarlo, TriangularFuzzy, propagate
+from uncertainty.executors import chunk_slices, resolve_executor, run_tasks
+
+INPUTS = {"a": stats.norm(1.0, 0.3), "b": stats.uniform(0.0, 2.0)}
+
+
+def nonlinear(d):
+    return {"y": np.sin(d["a"]) * d["b"] ** 2, "z": d["a"] + d["b"]}
+
+
+FUZZY = {
+    "E": TriangularFuzzy(190e9, 200e9, 210e9),
+    "P": TriangularFuzzy(900.0, 1000.0, 1100.0),
+    "L": 1.0,
+    "I": 1e-6,
+}
+
+
+def _runs(executor):
+    out = {}
+    for sampler in ("random", "lhs", "sobol"):
+        r = propagate(nonlinear, INPUTS, MonteCarlo(n=4000, sampler=sampler, seed=42,
+                                                    chunk_size=500, executor=executor,
+                                                    progress=False))
+        out[sampler] = r.samples.to_numpy()
+    f = propagate(cantilever, FUZZY, FuzzyAlphaCut(levels=3, method="vertex", executor=executor,
+                                                   chunk_size=2, progress=False))
+    out["fuzzy"] = f.to_frame()[["lower", "upper"]].to_numpy()
+    return out
+
+
+def test_thread_pool_matches_serial():
+    serial = _runs(None)
+    for workers in (1, 3):
+        with ThreadPoolExecutor(max_workers=workers) as ex:
+            threaded = _runs(ex)
+        for key, arr in serial.items():
+            np.testing.assert_array_equal(threaded[key], arr, err_msg=key)
+
+
+def test_chunking_and_executor_helpers():
+    assert chunk_slices(10, 4) == [slice(0, 4), slice(4, 8), slice(8, 10)]
+    with pytest.raises(InputError, match="chunk_size"):
+        chunk_slices(10, 0)
+    with pytest.raises(InputError, match="Executor"):
+        resolve_executor("threads")
+    assert run_tasks(pow, [(2, 3), (3, 2)], None, progress=False) == [8, 9]
+    # progress bar on: same results, and it can be switched off
+    assert run_tasks(pow, [(2, 3), (3, 2)], None, progress=True) == [8, 9]
+
+
+def test_dask_local_cluster_matches_serial():
+    distributed = pytest.importorskip("distributed")
+    serial = _runs(None)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            assert len(client.scheduler_info()["workers"]) == 2
+            dask_runs = _runs(client.get_executor())
+            client_runs = _runs(client)  # a Client is accepted directly too
+    for key, arr in serial.items():
+        np.testing.assert_array_equal(dask_runs[key], arr, err_msg=key)
+        np.testing.assert_array_equal(client_runs[key], arr, err_msg=key)

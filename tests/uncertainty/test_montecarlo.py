@@ -1,0 +1,124 @@
+"""Monte Carlo against closed forms; samplers; confidence intervals; bad input."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import stats
+
+from uncertainty import InputError, Interval, MonteCarlo, UnknownNameError, propagate
+from uncertainty.montecarlo import clopper_pearson_interval, draw_uniforms, wilson_interval
+
+# Y = 2 X1 - 3 X2 + 1 with X1 ~ N(1, 0.5), X2 ~ N(2, 0.2) independent:
+# E[Y] = 2 - 6 + 1 = -3, Var[Y] = 4 (0.25) + 9 (0.04) = 1.36, P(Y > -2) = 1 - Phi(1 / sqrt(1.36))
+MEAN, VAR = -3.0, 1.36
+P_EXCEED = 1 - stats.norm.cdf(1 / math.sqrt(VAR))
+INPUTS = {"x1": stats.norm(1.0, 0.5), "x2": stats.norm(2.0, 0.2)}
+
+
+def linear(d):
+    return {"y": 2 * d["x1"] - 3 * d["x2"] + 1}
+
+
+@pytest.mark.parametrize("sampler", ["random", "lhs", "sobol"])
+def test_linear_gaussian_against_exact(sampler):
+    r = propagate(linear, INPUTS, MonteCarlo(n=20_000, sampler=sampler, seed=11))
+    m = r.mean("y", confidence=0.99)
+    assert m.ci.contains(MEAN) and m.ci.contains(m.estimate)
+    s = r.std("y", confidence=0.99)
+    assert s.ci.contains(math.sqrt(VAR)) and s.ci.contains(s.estimate)
+    # the standard error formula itself: sd / sqrt(n)
+    assert float(m.stderr) == pytest.approx(float(s.estimate) / math.sqrt(20_000))
+    for method in ("wilson", "clopper-pearson"):
+        p = r.probability(lambda smp: smp["y"] > -2.0, method=method, confidence=0.99)
+        assert p.ci.contains(P_EXCEED) and p.ci.contains(p.estimate)
+        assert p.n == 20_000 and 0 < p.k < p.n
+    q = r.quantile(0.9, "y", confidence=0.99)
+    assert q.ci.contains(MEAN + math.sqrt(VAR) * stats.norm.ppf(0.9))
+    df = r.samples
+    assert isinstance(df, pd.DataFrame) and list(df.columns) == ["x1", "x2", "y"]
+    assert len(df) == 20_000
+
+
+def test_gaussian_copula_correlation():
+    # Var[X1 + X2] = s1^2 + s2^2 + 2 rho s1 s2 = 0.25 + 0.04 + 2 (0.6)(0.5)(0.2) = 0.41
+    r = propagate(lambda d: {"s": d["x1"] + d["x2"]}, INPUTS,
+                  MonteCarlo(n=40_000, seed=3, correlation={("x1", "x2"): 0.6}))
+    v = float(r.std("s").estimate) ** 2
+    assert v == pytest.approx(0.41, rel=0.03)  # se of a variance ~ sqrt(2/n) = 0.7 %
+    rho = np.corrcoef(r.inputs["x1"], r.inputs["x2"])[0, 1]
+    assert rho == pytest.approx(0.6, abs=0.02)
+    with pytest.raises(InputError, match="positive definite"):
+        propagate(linear, {**INPUTS, "x3": stats.norm()},
+                  MonteCarlo(n=10, correlation=[[1, .9, -.9], [.9, 1, .9], [-.9, .9, 1]]))
+    with pytest.raises(InputError, match="2x2"):
+        propagate(linear, INPUTS, MonteCarlo(n=10, correlation=np.eye(3)))
+
+
+def test_lhs_and_sobol_beat_random_on_a_smooth_function():
+    # E[exp(0.3 X1 + 0.2 X2)] with X ~ N(0, 1) iid = exp((0.09 + 0.04) / 2) (lognormal mean)
+    exact = math.exp(0.065)
+    inputs = {"x1": stats.norm(), "x2": stats.norm()}
+
+    def f(d):
+        return {"y": np.exp(0.3 * d["x1"] + 0.2 * d["x2"])}
+
+    rmse = {}
+    for sampler in ("random", "lhs", "sobol"):
+        errs = [float(propagate(f, inputs, MonteCarlo(n=512, sampler=sampler, seed=s))
+                      .mean("y").estimate) - exact for s in range(20)]
+        rmse[sampler] = math.sqrt(np.mean(np.square(errs)))
+    assert rmse["lhs"] < 0.5 * rmse["random"]
+    assert rmse["sobol"] < 0.5 * rmse["random"]
+
+
+def test_binomial_intervals_agree_with_scipy():
+    for k, n in ((0, 50), (3, 50), (25, 50), (50, 50), (123, 1000)):
+        ref = stats.binomtest(k, n).proportion_ci(0.95, method="wilson")
+        assert wilson_interval(k, n, 0.95) == pytest.approx((ref.low, ref.high), abs=1e-12)
+        ref = stats.binomtest(k, n).proportion_ci(0.95, method="exact")
+        assert clopper_pearson_interval(k, n, 0.95) == pytest.approx((ref.low, ref.high), abs=1e-10)
+
+
+def test_common_random_numbers_remove_noise_from_differences():
+    inputs = {"x": stats.norm(0, 1)}
+
+    def shifted(theta):
+        return lambda d: {"y": np.sin(d["x"]) + theta}
+
+    crn = MonteCarlo(n=1000, seed=7)
+    d_crn = (float(propagate(shifted(1.1), inputs, crn).mean().estimate)
+             - float(propagate(shifted(1.0), inputs, crn).mean().estimate))
+    assert d_crn == pytest.approx(0.1, abs=1e-12)  # same uniforms: only theta differs
+    d_indep = (float(propagate(shifted(1.1), inputs, MonteCarlo(n=1000, seed=8)).mean().estimate)
+               - float(propagate(shifted(1.0), inputs, MonteCarlo(n=1000, seed=9)).mean().estimate))
+    assert abs(d_indep - 0.1) > 1e-4  # sampling noise of order sd/sqrt(n) = 0.02
+
+
+def test_samples_depend_on_seed_not_on_chunking_for_designs():
+    a = draw_uniforms(1000, 3, "lhs", seed=1, chunk_size=100)
+    b = draw_uniforms(1000, 3, "lhs", seed=1, chunk_size=1000)
+    np.testing.assert_array_equal(a, b)
+    r1 = propagate(linear, INPUTS, MonteCarlo(n=3000, sampler="sobol", seed=2, chunk_size=300))
+    r2 = propagate(linear, INPUTS, MonteCarlo(n=3000, sampler="sobol", seed=2))
+    np.testing.assert_array_equal(r1.outputs["y"], r2.outputs["y"])
+    # LHS strata: each of n equal bins of each margin holds exactly one point
+    counts = np.array([np.bincount((a[:, j] * 1000).astype(int), minlength=1000) for j in range(3)])
+    assert np.all(counts == 1)
+
+
+def test_bad_monte_carlo_input():
+    with pytest.raises(InputError, match="FuzzyAlphaCut"):
+        propagate(linear, {"x1": Interval(0, 1), "x2": 1.0}, MonteCarlo(n=10))
+    with pytest.raises(UnknownNameError, match="sampler"):
+        propagate(linear, INPUTS, MonteCarlo(n=10, sampler="halton"))
+    with pytest.raises(InputError, match="n >= 2"):
+        propagate(linear, INPUTS, MonteCarlo(n=1))
+    r = propagate(linear, INPUTS, MonteCarlo(n=100, seed=0))
+    with pytest.raises(InputError, match="100 booleans"):
+        r.probability(lambda s: s["y"][:10] > 0)
+    with pytest.raises(UnknownNameError):
+        r.probability(lambda s: s["y"] > 0, method="agresti")

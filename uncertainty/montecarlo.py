@@ -1,0 +1,439 @@
+"""Monte Carlo propagation: samplers, Gaussian-copula correlation, statistics with errors.
+
+Inputs are scipy.stats frozen distributions (``scipy.stats.norm(1, 0.5)``) or floats (crisp).
+The sampler draws points of the unit cube, which are mapped to the inputs by their inverse
+CDFs (``ppf``), after a Gaussian copula when a correlation matrix is given:
+
+    z = Phi^-1(u),  z' = L z  (L L^T = R),  u' = Phi(z'),  x_i = F_i^-1(u'_i)
+
+so ``R`` is the correlation of the normal scores (equal to the Pearson correlation of the
+inputs when they are Gaussian; close to it otherwise).
+
+Samplers: ``"random"`` (independent uniforms), ``"lhs"`` (scipy.stats.qmc.LatinHypercube) and
+``"sobol"`` (scipy.stats.qmc.Sobol, scrambled). Seeds: ``SeedSequence(seed)`` spawns one child
+for the LHS/Sobol design and one parent whose children seed the chunks of the random sampler,
+so the samples depend on ``seed``, ``n`` and ``chunk_size`` only, never on the executor or the
+number of workers. A fixed seed gives the same uniforms on every call: used inside an optimizer,
+that is the method of *common random numbers* (the objective becomes a smooth, deterministic
+function of the design, and differences between designs carry no sampling noise).
+
+Standard errors are those of independent sampling. For LHS and scrambled Sobol points they are
+conservative for smooth integrands (Owen, *Ann. Statist.* 25 (1997), for LHS: variance at most
+``n/(n-1)`` times that of random sampling), not exact.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from numpy.typing import ArrayLike, NDArray
+from scipy import stats
+
+from .exceptions import InputError, UnknownNameError
+from .executors import chunk_slices, run_tasks
+from .interval import Interval
+from .model import Model, check_outputs
+
+__all__ = [
+    "SAMPLERS",
+    "Estimate",
+    "MonteCarloResult",
+    "ProbabilityEstimate",
+    "clopper_pearson_interval",
+    "correlation_factor",
+    "draw_uniforms",
+    "is_distribution",
+    "run_montecarlo",
+    "wilson_interval",
+]
+
+SAMPLERS = ("lhs", "random", "sobol")
+
+#: Uniforms are kept inside [2**-54, 1 - 2**-53] so that ppf never returns an infinity.
+_U_MIN = 2.0**-54
+_U_MAX = 1.0 - 2.0**-53
+
+
+def is_distribution(v: Any) -> bool:
+    """Whether ``v`` looks like a scipy.stats frozen distribution."""
+    return hasattr(v, "ppf") and hasattr(v, "cdf") and hasattr(v, "mean")
+
+
+# ------------------------------------------------------------------------------------------
+# sampling
+# ------------------------------------------------------------------------------------------
+def _seeds(seed: Any) -> tuple[np.random.SeedSequence, np.random.SeedSequence]:
+    ss = seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
+    design, chunks = ss.spawn(2)
+    return design, chunks
+
+
+def draw_uniforms(
+    n: int, d: int, sampler: str = "random", seed: Any = None, chunk_size: int | None = None
+) -> NDArray[np.float64]:
+    """Return the ``(n, d)`` uniforms that a Monte Carlo run with these settings uses."""
+    if sampler not in SAMPLERS:
+        raise UnknownNameError("sampler", sampler, SAMPLERS)
+    design, chunks = _seeds(seed)
+    if sampler == "random":
+        slices = chunk_slices(n, chunk_size)
+        kids = chunks.spawn(len(slices))
+        parts = [_random_chunk(k, s.stop - s.start, d) for k, s in zip(kids, slices, strict=True)]
+        return np.concatenate(parts) if parts else np.zeros((0, d))
+    return _design(sampler, n, d, design)
+
+
+def _random_chunk(seed: np.random.SeedSequence, size: int, d: int) -> NDArray[np.float64]:
+    return np.random.default_rng(seed).random((size, d))
+
+
+def _design(sampler: str, n: int, d: int, seed: np.random.SeedSequence) -> NDArray[np.float64]:
+    from scipy.stats import qmc
+
+    if d == 0:
+        return np.zeros((n, 0))
+    rng = np.random.default_rng(seed)
+    if sampler == "lhs":
+        return qmc.LatinHypercube(d=d, rng=rng).random(n)
+    import warnings
+
+    with warnings.catch_warnings():
+        # Sobol balance properties hold for n a power of 2; other n are valid, only less even.
+        warnings.simplefilter("ignore", UserWarning)
+        return qmc.Sobol(d=d, scramble=True, rng=rng).random(n)
+
+
+def correlation_factor(
+    correlation: Any, names: Sequence[str]
+) -> NDArray[np.float64] | None:
+    """Cholesky factor ``L`` of the normal-score correlation matrix, or None.
+
+    ``correlation`` is None, a ``(d, d)`` matrix in the order of ``names``, or a dict
+    ``{(a, b): rho}`` of off-diagonal entries.
+    """
+    if correlation is None:
+        return None
+    d = len(names)
+    if isinstance(correlation, Mapping):
+        R = np.eye(d)
+        index = {n: i for i, n in enumerate(names)}
+        for key, rho in correlation.items():
+            try:
+                a, b = key
+                i, j = index[a], index[b]
+            except (KeyError, TypeError, ValueError) as e:
+                raise InputError(
+                    f"correlation key {key!r} must be a pair of distribution input names "
+                    f"({', '.join(names)})"
+                ) from e
+            R[i, j] = R[j, i] = float(rho)
+    else:
+        R = np.asarray(correlation, dtype=np.float64)
+    if R.shape != (d, d):
+        raise InputError(
+            f"correlation matrix must be {d}x{d} (inputs {list(names)}), got {R.shape}"
+        )
+    if not np.all(np.isfinite(R)) or not np.allclose(R, R.T, rtol=0, atol=1e-12):
+        raise InputError("correlation matrix must be finite and symmetric")
+    if not np.allclose(np.diag(R), 1.0, rtol=0, atol=1e-12) or np.any(np.abs(R) > 1):
+        raise InputError("correlation matrix must have a unit diagonal and entries in [-1, 1]")
+    try:
+        return np.linalg.cholesky(R)
+    except np.linalg.LinAlgError as e:
+        raise InputError("correlation matrix is not positive definite") from e
+
+
+def to_inputs(
+    U: NDArray[np.float64], dists: Sequence[Any], chol: NDArray[np.float64] | None
+) -> NDArray[np.float64]:
+    """Map uniforms ``(k, d)`` to input samples through the copula and the inverse CDFs."""
+    U = np.clip(U, _U_MIN, _U_MAX)
+    if chol is not None:
+        Z = stats.norm.ppf(U) @ chol.T
+        U = np.clip(stats.norm.cdf(Z), _U_MIN, _U_MAX)
+    X = np.empty_like(U)
+    for i, dist in enumerate(dists):
+        X[:, i] = dist.ppf(U[:, i])
+    return X
+
+
+def _mc_chunk(
+    model: Model,
+    names: Sequence[str],
+    dists: Sequence[Any],
+    chol: NDArray[np.float64] | None,
+    constants: Mapping[str, float],
+    source: tuple[str, Any, int],
+) -> tuple[NDArray[np.float64], dict[str, NDArray[np.float64]]]:
+    """One chunk: uniforms (drawn here for the random sampler), inputs, model outputs."""
+    kind, payload, size = source
+    U = _random_chunk(payload, size, len(names)) if kind == "seed" else payload
+    X = to_inputs(U, dists, chol)
+    inputs = {n: X[:, i].copy() for i, n in enumerate(names)}
+    for n, v in constants.items():
+        inputs[n] = np.full(len(X), v, dtype=np.float64)
+    out = check_outputs(model(inputs), len(X))
+    return X, out
+
+
+def run_montecarlo(
+    model: Model,
+    inputs: Mapping[str, Any],
+    *,
+    n: int,
+    sampler: str = "random",
+    seed: Any = None,
+    correlation: Any = None,
+    executor: Any = None,
+    chunk_size: int | None = None,
+    progress: bool | None = None,
+) -> MonteCarloResult:
+    """Run a Monte Carlo propagation (see :class:`uncertainty.modes.MonteCarlo`)."""
+    if sampler not in SAMPLERS:
+        raise UnknownNameError("sampler", sampler, SAMPLERS)
+    if int(n) != n or n < 2:
+        raise InputError(f"Monte Carlo needs an integer n >= 2, got {n!r}")
+    n = int(n)
+    names, dists, constants = [], [], {}
+    for key, v in inputs.items():
+        if is_distribution(v):
+            names.append(str(key))
+            dists.append(v)
+        elif isinstance(v, (int, float, np.floating, np.integer)):
+            constants[str(key)] = float(v)
+        else:
+            raise InputError(
+                f"Monte Carlo input {key!r} must be a scipy.stats frozen distribution or a "
+                f"float, got {type(v).__name__} (fuzzy numbers and intervals belong to "
+                f"FuzzyAlphaCut)"
+            )
+    chol = correlation_factor(correlation, names)
+    design, chunks = _seeds(seed)
+    slices = chunk_slices(n, chunk_size)
+    if sampler == "random":
+        kids = chunks.spawn(len(slices))
+        sources = [("seed", k, s.stop - s.start) for k, s in zip(kids, slices, strict=True)]
+    else:
+        U = _design(sampler, n, len(names), design)
+        sources = [("uniforms", U[s], s.stop - s.start) for s in slices]
+    tasks = [(model, names, dists, chol, constants, src) for src in sources]
+    parts = run_tasks(_mc_chunk, tasks, executor, progress=progress, desc="Monte Carlo")
+    X = np.concatenate([p[0] for p in parts])
+    outputs = {k: np.concatenate([p[1][k] for p in parts]) for k in parts[0][1]}
+    in_dict = {nm: X[:, i] for i, nm in enumerate(names)}
+    for nm, v in constants.items():
+        in_dict[nm] = np.full(n, v)
+    return MonteCarloResult(in_dict, outputs, sampler=sampler, seed=seed)
+
+
+# ------------------------------------------------------------------------------------------
+# statistics
+# ------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Estimate:
+    """A statistic with its standard error and a confidence interval.
+
+    Attributes
+    ----------
+    estimate : float or ndarray
+        The point estimate.
+    stderr : float or ndarray
+        Its standard error.
+    ci : Interval
+        Confidence interval at level ``confidence``.
+    confidence : float
+        Confidence level of ``ci``.
+
+    """
+
+    estimate: Any
+    stderr: Any
+    ci: Interval
+    confidence: float
+
+
+@dataclass(frozen=True)
+class ProbabilityEstimate:
+    """The estimate of a probability ``k / n`` with a binomial confidence interval."""
+
+    estimate: float
+    ci: Interval
+    k: int
+    n: int
+    method: str
+    confidence: float
+
+    @property
+    def stderr(self) -> float:
+        """Binomial standard error ``sqrt(p (1 - p) / n)``."""
+        p = self.estimate
+        return float(np.sqrt(p * (1 - p) / self.n))
+
+
+def wilson_interval(k: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
+    """Wilson score interval of a binomial proportion (Wilson, *JASA* 22 (1927) 209-212)."""
+    z = float(stats.norm.ppf(0.5 + confidence / 2))
+    p = k / n
+    denom = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def clopper_pearson_interval(k: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
+    """Clopper-Pearson ("exact") interval from beta quantiles (*Biometrika* 26 (1934) 404)."""
+    a = 1 - confidence
+    lo = 0.0 if k == 0 else float(stats.beta.ppf(a / 2, k, n - k + 1))
+    hi = 1.0 if k == n else float(stats.beta.ppf(1 - a / 2, k + 1, n - k))
+    return lo, hi
+
+
+_PROBABILITY_METHODS: dict[str, Callable[[int, int, float], tuple[float, float]]] = {
+    "wilson": wilson_interval,
+    "clopper-pearson": clopper_pearson_interval,
+}
+
+
+def _check_confidence(confidence: float) -> float:
+    c = float(confidence)
+    if not 0 < c < 1:
+        raise InputError(f"confidence must lie in (0, 1), got {confidence!r}")
+    return c
+
+
+class MonteCarloResult:
+    """Samples of a Monte Carlo run and statistics over them.
+
+    Attributes
+    ----------
+    inputs : dict of str to ndarray
+        Input samples, ``(n,)`` each.
+    outputs : dict of str to ndarray
+        Output samples, ``(n, ...)`` each.
+    n : int
+        Number of samples (= model evaluations).
+
+    """
+
+    def __init__(
+        self,
+        inputs: dict[str, NDArray],
+        outputs: dict[str, NDArray],
+        *,
+        sampler: str,
+        seed: Any,
+    ) -> None:
+        self.inputs = inputs
+        self.outputs = outputs
+        self.sampler = sampler
+        self.seed = seed
+        self.n = len(next(iter(outputs.values())))
+        self.nfev = self.n
+
+    @property
+    def samples(self) -> pd.DataFrame:
+        """Inputs and outputs as one DataFrame (array outputs as ``name[i,j]`` columns)."""
+        cols: dict[str, NDArray] = dict(self.inputs)
+        for name, v in self.outputs.items():
+            if v.ndim == 1:
+                cols[name] = v
+            else:
+                for idx in np.ndindex(*v.shape[1:]):
+                    cols[f"{name}[{','.join(map(str, idx))}]"] = v[(slice(None), *idx)]
+        return pd.DataFrame(cols)
+
+    def _values(self, output: str | None) -> NDArray:
+        if output is None:
+            if len(self.outputs) != 1:
+                raise InputError(
+                    f"name the output: there are several ({', '.join(self.outputs)})"
+                )
+            output = next(iter(self.outputs))
+        if output in self.outputs:
+            return self.outputs[output]
+        if output in self.inputs:
+            return self.inputs[output]
+        raise UnknownNameError("output", output, list(self.outputs) + list(self.inputs))
+
+    def mean(self, output: str | None = None, confidence: float = 0.95) -> Estimate:
+        """Sample mean, its standard error ``s / sqrt(n)`` and a normal-theory interval."""
+        c = _check_confidence(confidence)
+        v = self._values(output)
+        m = v.mean(axis=0)
+        se = v.std(axis=0, ddof=1) / np.sqrt(self.n)
+        z = float(stats.norm.ppf(0.5 + c / 2))
+        return Estimate(m, se, Interval(m - z * se, m + z * se), c)
+
+    def std(self, output: str | None = None, confidence: float = 0.95) -> Estimate:
+        """Sample standard deviation with the large-sample standard error.
+
+        ``se(s) = sqrt((m4 - s**4) / (4 n s**2))`` by the delta method, with ``m4`` the fourth
+        central moment (exact for any distribution with a finite fourth moment as n grows).
+        """
+        c = _check_confidence(confidence)
+        v = self._values(output)
+        s = v.std(axis=0, ddof=1)
+        m4 = np.mean((v - v.mean(axis=0)) ** 4, axis=0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            se = np.sqrt(np.maximum(m4 - s**4, 0.0) / (4 * self.n * s**2))
+        se = np.where(s > 0, se, 0.0)
+        z = float(stats.norm.ppf(0.5 + c / 2))
+        return Estimate(s, se, Interval(np.maximum(s - z * se, 0.0), s + z * se), c)
+
+    def quantile(self, q: float, output: str | None = None, confidence: float = 0.95) -> Estimate:
+        """Sample quantile with a distribution-free confidence interval.
+
+        The interval runs between the order statistics whose ranks are the ``(1-c)/2`` and
+        ``(1+c)/2`` quantiles of ``Binomial(n, q)`` (e.g. Hahn & Meeker, *Statistical
+        Intervals*, Sec. 5.2); the standard error is its half-width over the normal ``z``.
+        """
+        c = _check_confidence(confidence)
+        if not 0 <= q <= 1:
+            raise InputError(f"quantile level must lie in [0, 1], got {q!r}")
+        v = np.sort(self._values(output), axis=0)
+        est = np.quantile(v, q, axis=0)
+        lo_rank = int(stats.binom.ppf((1 - c) / 2, self.n, q))
+        hi_rank = int(stats.binom.ppf((1 + c) / 2, self.n, q)) + 1
+        lo = v[max(lo_rank - 1, 0)]
+        hi = v[min(hi_rank - 1, self.n - 1)]
+        z = float(stats.norm.ppf(0.5 + c / 2))
+        ci = Interval(np.minimum(lo, est), np.maximum(hi, est))
+        return Estimate(est, (hi - lo) / (2 * z), ci, c)
+
+    def probability(
+        self,
+        predicate: Callable[[dict[str, NDArray]], ArrayLike],
+        *,
+        method: str = "wilson",
+        confidence: float = 0.95,
+    ) -> ProbabilityEstimate:
+        """Probability that ``predicate`` holds, with a binomial confidence interval.
+
+        Parameters
+        ----------
+        predicate : callable
+            Called with a dict of all input and output samples by name; returns a boolean
+            array of length ``n`` (e.g. ``lambda s: s["stress"] > 3e8``).
+        method : {"wilson", "clopper-pearson"}
+            Interval construction.
+        confidence : float
+            Confidence level.
+
+        """
+        c = _check_confidence(confidence)
+        if method not in _PROBABILITY_METHODS:
+            raise UnknownNameError("probability interval method", method, _PROBABILITY_METHODS)
+        hits = np.asarray(predicate({**self.inputs, **self.outputs}))
+        if hits.shape != (self.n,):
+            raise InputError(
+                f"the predicate must return {self.n} booleans (one per sample), got shape "
+                f"{hits.shape}"
+            )
+        k = int(np.count_nonzero(hits))
+        lo, hi = _PROBABILITY_METHODS[method](k, self.n, c)
+        p = k / self.n
+        return ProbabilityEstimate(p, Interval(min(lo, p), max(hi, p)), k, self.n, method, c)
