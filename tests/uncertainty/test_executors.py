@@ -6,8 +6,8 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
-from conftest import cantilever
 from scipy import stats
+from uncertainty_models import cantilever
 
 from uncertainty import FuzzyAlphaCut, InputError, MonteCarlo, TriangularFuzzy, propagate
 from uncertainty.executors import chunk_slices, resolve_executor, run_tasks

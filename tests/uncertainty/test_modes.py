@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import CANTILEVER_EXACT, cantilever
 from scipy import stats
+from uncertainty_models import CANTILEVER_EXACT, cantilever
+from uncertainty_models import cantilever_inputs as make_cantilever_inputs
 
 from uncertainty import (
     MODES,
@@ -23,7 +24,8 @@ from uncertainty import (
 )
 
 
-def test_deterministic_nominal_values(cantilever_inputs):
+def test_deterministic_nominal_values():
+    cantilever_inputs = make_cantilever_inputs()
     r = propagate(cantilever, cantilever_inputs, Deterministic())
     assert float(r["w"]) == pytest.approx(1000.0 / (3 * 200e9 * 1e-6), rel=1e-15)
     assert r.inputs["E"] == 200e9 and r.nfev == 1
@@ -34,7 +36,8 @@ def test_deterministic_nominal_values(cantilever_inputs):
     assert isinstance(propagate(cantilever, cantilever_inputs, "deterministic").values, dict)
 
 
-def test_fuzzy_result_cuts_nested_and_frame(cantilever_inputs):
+def test_fuzzy_result_cuts_nested_and_frame():
+    cantilever_inputs = make_cantilever_inputs()
     r = propagate(cantilever, cantilever_inputs, FuzzyAlphaCut(levels=5, method="vertex"))
     np.testing.assert_allclose(r.levels, [0, 0.25, 0.5, 0.75, 1])
     cuts = [r.cut(a)["w"] for a in r.levels]
@@ -68,7 +71,8 @@ def test_vector_outputs_through_every_mode():
     assert "v[1]" in mc.samples.columns and mc.mean("v").estimate.shape == (2,)
 
 
-def test_bad_input_is_reported_clearly(cantilever_inputs):
+def test_bad_input_is_reported_clearly():
+    cantilever_inputs = make_cantilever_inputs()
     with pytest.raises(ModelOutputError, match="2 rows for output 'y' but was given 1"):
         propagate(lambda d: {"y": np.zeros(2)}, {"x": 1.0})
     with pytest.raises(ModelOutputError, match="dict"):

@@ -4,7 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import CANTILEVER_EXACT, bump, cantilever, sine_product, springs_exact, springs_gauss
+from uncertainty_models import (
+    CANTILEVER_EXACT,
+    bump,
+    cantilever,
+    sine_product,
+    springs_exact,
+    springs_gauss,
+)
+from uncertainty_models import cantilever_inputs as make_cantilever_inputs
 
 from uncertainty import (
     BoundKind,
@@ -22,7 +30,8 @@ POINT_METHODS = ["vertex", "sensitivity", "transformation", "optimization", "aut
 
 
 @pytest.mark.parametrize("method", POINT_METHODS + ["arithmetic"])
-def test_cantilever_by_every_method(method, cantilever_inputs):
+def test_cantilever_by_every_method(method):
+    cantilever_inputs = make_cantilever_inputs()
     res = propagate(cantilever, cantilever_inputs, FuzzyAlphaCut(levels=[0, 0.5, 1], method=method))
     for a, (lo, hi) in CANTILEVER_EXACT.items():
         c = res.cut(a)["w"]
@@ -38,7 +47,8 @@ def test_cantilever_by_every_method(method, cantilever_inputs):
             assert res.cut(a)["w"].contains(Interval(lo, hi))
 
 
-def test_cantilever_by_sampling_is_an_inner_estimate(cantilever_inputs):
+def test_cantilever_by_sampling_is_an_inner_estimate():
+    cantilever_inputs = make_cantilever_inputs()
     gaps = []
     for n in (50, 2000):
         res = propagate(cantilever, cantilever_inputs,
@@ -100,7 +110,7 @@ def test_vertex_misses_interior_extremum_and_auto_finds_it():
     assert float(a2["y"].lo) == pytest.approx(0.0, abs=1e-12)
 
 
-def test_auto_on_monotone_model_keeps_vertex_and_says_so(cantilever_inputs):
+def test_auto_on_monotone_model_keeps_vertex_and_says_so():
     r = propagate_interval(cantilever, {"E": Interval(190e9, 210e9), "P": Interval(900, 1100),
                                         "L": 1.0, "I": 1e-6}, "auto")
     assert r.kind is BoundKind.EXACT_IF and not r.info["check_failed"]
@@ -143,7 +153,8 @@ def test_optimization_records_optimizer_and_cost():
     assert all(("optim.minimize" in o) or ("L-BFGS-B" in o) for o in r.info["optimizer"])
 
 
-def test_truncation_measured_against_exact_ranges(cantilever_inputs):
+def test_truncation_measured_against_exact_ranges():
+    cantilever_inputs = make_cantilever_inputs()
     x = {"x": Interval(1.0, 2.0)}
     f = lambda d: {"y": d["x"] / (1 + d["x"])}  # noqa: E731 - exact [0.5, 0.6667]
     plain = propagate_interval(f, x, "arithmetic")

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 from uncertainty import TriangularFuzzy
 
@@ -24,8 +23,8 @@ def cantilever(inputs):
     return {"w": inputs["P"] * inputs["L"] ** 3 / (3 * inputs["E"] * inputs["I"])}
 
 
-@pytest.fixture
 def cantilever_inputs():
+    """E = tri(190, 200, 210) GPa, P = tri(0.9, 1.0, 1.1) kN, L = 1 m, I = 1e-6 m^4."""
     return {
         "E": TriangularFuzzy(190e9, 200e9, 210e9),
         "P": TriangularFuzzy(900.0, 1000.0, 1100.0),
