@@ -189,21 +189,20 @@ def _params(problem: Problem, params: Mapping[str, Any] | None, b: int) -> tuple
                 raise DomainError(f"parameter {key} must not exceed {spec.upper:g}",
                                   quantity=key)
             out[key] = value
-        elif isinstance(p.value, np.ndarray):
-            out[key] = p.value  # list-valued data (polylines) are not batched
-            continue
         else:
-            out[key] = np.asarray(float(p.value))
-    shapes = [v.shape for k, v in out.items() if k in given or np.ndim(v) == 0]
+            out[key] = p.value  # nominal: a float, or list-valued data (not batched)
     try:
-        bb = np.broadcast_shapes((b,), *shapes)
+        bb = np.broadcast_shapes((b,), *(np.shape(out[k]) for k in given))
     except ValueError as exc:
         raise DomainError(f"batch sizes of x and params do not agree: {exc}",
                           quantity="params") from exc
     batch = int(bb[0])
-    scalars = {k: np.broadcast_to(v, (batch,)) for k, v in out.items()
-               if k in given or np.ndim(v) == 0}
-    return {**out, **scalars}, batch
+    for key, value in out.items():
+        if key in given:
+            out[key] = np.broadcast_to(value, (batch,))
+        elif not isinstance(value, np.ndarray):
+            out[key] = np.full(batch, float(value))
+    return out, batch
 
 
 # -- constraints and units ----------------------------------------------------------------------

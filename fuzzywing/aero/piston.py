@@ -45,6 +45,7 @@ __all__ = [
     "generalized_matrices",
     "nonlinear_pressure_jump",
     "point_forces",
+    "steady_force_coefficients",
     "thickness_coefficients",
     "thickness_factor",
 ]
@@ -108,6 +109,20 @@ def point_forces(surface: AeroSurface, w_dot: np.ndarray | None, wx: np.ndarray,
     u = u[:, None, None] if np.ndim(u) else u
     v = u * wx if w_dot is None else w_dot + u * wx
     return -2.0 * (rho * a)[:, None, None] * (phi * surface.area)[:, :, None] * v
+
+
+def steady_force_coefficients(surface: AeroSurface, mach: np.ndarray | float, rho: np.ndarray,
+                              a: np.ndarray, order: int, gamma: np.ndarray | float
+                              ) -> np.ndarray:
+    """Coefficients ``c`` (B, P) [N] of the steady point forces ``f = c * dw/dx``.
+
+    ``c = -2 rho a^2 M phi A``: the steady case of :func:`point_forces`, computed once for the
+    iterations of a trim.
+    """
+    phi = thickness_factor(surface.thickness_slope, mach, order, gamma)
+    m = np.asarray(mach, float)
+    m = m[:, None] if m.ndim else m
+    return -2.0 * (rho * a**2)[:, None] * m * phi * surface.area
 
 
 def nonlinear_pressure_jump(thickness_slope: np.ndarray, v: np.ndarray, mach: float, a: float,

@@ -28,6 +28,7 @@ flutter frequency and the eigenvector the participating (coalescing) modes;
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -182,15 +183,19 @@ class FlutterResult:
 def _charpoly(a: np.ndarray) -> np.ndarray:
     """Characteristic polynomial coefficients (B, N+1), leading 1 (Faddeev-LeVerrier)."""
     b, n, _ = a.shape
-    eye = np.eye(n)
-    m = np.broadcast_to(eye, a.shape)
+    diag = np.arange(n)
     coeffs = np.empty((b, n + 1))
     coeffs[:, 0] = 1.0
-    for k in range(1, n + 1):
+    m = a.copy()
+    ck = -np.einsum("bii->b", a)
+    coeffs[:, 1] = ck
+    m[:, diag, diag] += ck[:, None]
+    for k in range(2, n + 1):
         am = np.matmul(a, m)
-        ck = -np.trace(am, axis1=1, axis2=2) / k
+        ck = -np.einsum("bii->b", am) / k
         coeffs[:, k] = ck
-        m = am + ck[:, None, None] * eye
+        am[:, diag, diag] += ck[:, None]
+        m = am
     return coeffs
 
 
@@ -223,81 +228,113 @@ def _margins(system: AeroelasticSystem, mach: np.ndarray | float, method: str
                       quantity="method")
 
 
-def _illinois(func, lo: np.ndarray, hi: np.ndarray, flo: np.ndarray, fhi: np.ndarray,  # noqa: ANN001
-              xtol: float, maxiter: int) -> tuple[np.ndarray, int]:
-    """Vectorized Illinois regula falsi for roots bracketed by ``flo > 0 >= fhi``."""
+def _illinois(func: Callable[[np.ndarray, np.ndarray], np.ndarray], lo: np.ndarray,
+              hi: np.ndarray, flo: np.ndarray, fhi: np.ndarray, xtol: float, maxiter: int
+              ) -> tuple[np.ndarray, int]:
+    """Vectorized Illinois regula falsi for roots bracketed by ``flo > 0 >= fhi``.
+
+    ``func(x, idx)`` evaluates the samples ``idx`` at ``x``; only unconverged samples are
+    evaluated. A sample has converged when its bracket or its last step is below
+    ``xtol * x``.
+    """
     lo, hi, flo, fhi = lo.copy(), hi.copy(), flo.copy(), fhi.copy()
     side = np.zeros(lo.shape, int)
+    x = 0.5 * (lo + hi)
+    active = np.arange(lo.size)
     nfev = 0
     for _ in range(maxiter):
-        x = hi - fhi * (hi - lo) / (fhi - flo)
-        x = np.where(np.isfinite(x) & (x > lo) & (x < hi), x, 0.5 * (lo + hi))
-        fx = func(x)
+        a = active
+        xa = hi[a] - fhi[a] * (hi[a] - lo[a]) / (fhi[a] - flo[a])
+        xa = np.where(np.isfinite(xa) & (xa > lo[a]) & (xa < hi[a]), xa, 0.5 * (lo[a] + hi[a]))
+        step = np.abs(xa - x[a])
+        x[a] = xa
+        fx = func(xa, a)
         nfev += 1
-        pos = fx > 0
-        # root in (x, hi] when f(x) > 0, else in [lo, x]
-        lo = np.where(pos, x, lo)
-        hi = np.where(pos, hi, x)
-        flo_new = np.where(pos, fx, flo)
-        fhi_new = np.where(pos, fhi, fx)
-        # Illinois: halve the stale end point's value when the same end stays twice
-        fhi_new = np.where(pos & (side == 1), 0.5 * fhi_new, fhi_new)
-        flo_new = np.where(~pos & (side == -1), 0.5 * flo_new, flo_new)
-        side = np.where(pos, 1, -1)
-        flo, fhi = flo_new, fhi_new
-        if np.all(hi - lo <= xtol * np.maximum(1.0, hi)):
+        pos = fx > 0  # root in (x, hi] when f(x) > 0, else in [lo, x]
+        lo[a] = np.where(pos, xa, lo[a])
+        hi[a] = np.where(pos, hi[a], xa)
+        fl = np.where(pos, fx, flo[a])
+        fh = np.where(pos, fhi[a], fx)
+        # Illinois: halve the value kept at an end point that survives twice in a row
+        fhi[a] = np.where(pos & (side[a] == 1), 0.5 * fh, fh)
+        flo[a] = np.where(~pos & (side[a] == -1), 0.5 * fl, fl)
+        side[a] = np.where(pos, 1, -1)
+        done = (hi[a] - lo[a] <= xtol * hi[a]) | (step <= xtol * xa) | (fx == 0)
+        active = a[~done]
+        if active.size == 0:
             break
-    return 0.5 * (lo + hi), nfev
+    return x, nfev
+
+
+#: Systems evaluated together when a grid block is stacked (bounds the work arrays).
+_BLOCK = 4096
+
+
+def _margins_block(system: AeroelasticSystem, machs: np.ndarray, method: str
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """Margins at several Mach numbers at once, each (G, B)."""
+    g, b = machs.size, system.batch
+    stacked = system if g == 1 else system.take(np.tile(np.arange(b), g))
+    fl, dv = _margins(stacked, np.repeat(machs, b), method)
+    return fl.reshape(g, b), dv.reshape(g, b)
 
 
 def _first_crossing(system: AeroelasticSystem, grid: np.ndarray, method: str, which: str
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
-    """Grid scan: for each sample the first interval where a margin changes sign."""
+    """Grid scan: for each sample the first interval where a margin changes sign.
+
+    Blocks of grid points are evaluated together (all of them for a single design), and
+    samples leave the scan as soon as their crossing is bracketed.
+    """
     b = system.batch
     lo = np.full(b, np.nan)
     hi = np.full(b, np.nan)
     kind = np.zeros(b, int)
     flo = np.full(b, np.nan)
     fhi = np.full(b, np.nan)
-    prev = None
-    nfev = 0
+    f0, d0 = _margins(system, grid[0], method)
+    if which == "divergence":
+        f0 = np.full_like(d0, np.inf)
+    nfev = 1
     active = np.arange(b)
-    for j, m in enumerate(grid):
+    prev_f, prev_d = f0, d0
+    j = 1
+    while j < grid.size and active.size:
+        g = int(max(1, min(grid.size - j, _BLOCK // active.size)))
         sub = system if active.size == b else system.take(active)
-        fl, dv = _margins(sub, m, method)
-        nfev += 1
+        fl, dv = _margins_block(sub, grid[j:j + g], method)
+        nfev += g
         if which == "divergence":
             fl = np.full_like(dv, np.inf)
-        if prev is not None:
-            pfl, pdv = prev
-            hit_f = fl <= 0
-            hit_d = dv <= 0
-            hit = hit_f | hit_d
-            idx = active[hit]
-            lo[idx], hi[idx] = grid[j - 1], m
-            kind[idx] = np.where(hit_f[hit], FLUTTER, DIVERGENCE)
-            flo[idx] = np.where(hit_f[hit], pfl[hit], pdv[hit])
-            fhi[idx] = np.where(hit_f[hit], fl[hit], dv[hit])
+        allf = np.concatenate([prev_f[None], fl], axis=0)  # (g + 1, A)
+        alld = np.concatenate([prev_d[None], dv], axis=0)
+        allm = grid[j - 1:j + g]
+        bad = (allf[1:] <= 0) | (alld[1:] <= 0)  # (g, A)
+        hit = bad.any(axis=0)
+        t = np.argmax(bad, axis=0)  # first bad interval of each sample
+        cols = np.flatnonzero(hit)
+        if cols.size:
+            tt = t[cols]
+            pf, cf = allf[tt, cols], allf[tt + 1, cols]
+            pd, cd = alld[tt, cols], alld[tt + 1, cols]
+            hit_f, hit_d = cf <= 0, cd <= 0
             # where both flipped in one interval, keep the one that flipped first (linear guess)
-            both = hit_f[hit] & hit_d[hit]
-            if np.any(both):
-                rf = pfl[hit] / (pfl[hit] - fl[hit])
-                rd = pdv[hit] / (pdv[hit] - dv[hit])
-                use_d = both & (rd < rf)
-                kind[idx[use_d]] = DIVERGENCE
-                flo[idx[use_d]] = pdv[hit][use_d]
-                fhi[idx[use_d]] = dv[hit][use_d]
-            keep = ~hit
-            active = active[keep]
-            fl, dv = fl[keep], dv[keep]
-            if active.size == 0:
-                break
-        prev = (fl, dv)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                use_d = hit_d & (~hit_f | (pd / (pd - cd) < pf / (pf - cf)))
+            idx = active[cols]
+            lo[idx], hi[idx] = allm[tt], allm[tt + 1]
+            kind[idx] = np.where(use_d, DIVERGENCE, FLUTTER)
+            flo[idx] = np.where(use_d, pd, pf)
+            fhi[idx] = np.where(use_d, cd, cf)
+        keep = ~hit
+        prev_f, prev_d = allf[-1, keep], alld[-1, keep]
+        active = active[keep]
+        j += g
     return lo, hi, flo, fhi, kind, nfev
 
 
 def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: float = 30.0,
-                 grid_points: int = 30, method: str = "hurwitz", xtol: float = 1e-10,
+                 grid_points: int = 30, method: str = "hurwitz", xtol: float = 1e-9,
                  maxiter: int = 60) -> FlutterResult:
     """Lowest Mach number in ``[mach_min, mach_max]`` at which the system loses stability.
 
@@ -335,8 +372,9 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
             continue
         sub = system.take(idx)
 
-        def func(m: np.ndarray, sub: AeroelasticSystem = sub, k: int = k) -> np.ndarray:
-            f, d = _margins(sub, m, method)
+        def func(m: np.ndarray, i: np.ndarray, sub: AeroelasticSystem = sub, k: int = k
+                 ) -> np.ndarray:
+            f, d = _margins(sub if i.size == sub.batch else sub.take(i), m, method)
             return f if k == FLUTTER else d
 
         root, nf = _illinois(func, lo[idx], hi[idx], flo[idx], fhi[idx], xtol, maxiter)
@@ -373,8 +411,10 @@ def divergence_mach(system: AeroelasticSystem, *, mach_min: float = 1.0,
     idx = np.flatnonzero(kind == DIVERGENCE)
     if idx.size:
         sub = system.take(idx)
-        root, _ = _illinois(lambda m: _margins(sub, m, "eig")[1], lo[idx], hi[idx], flo[idx],
-                            fhi[idx], xtol, 100)
+        def func(m: np.ndarray, i: np.ndarray) -> np.ndarray:
+            return _margins(sub if i.size == sub.batch else sub.take(i), m, "eig")[1]
+
+        root, _ = _illinois(func, lo[idx], hi[idx], flo[idx], fhi[idx], xtol, 100)
         out[idx] = root
     return out
 

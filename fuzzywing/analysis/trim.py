@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from fuzzywing.aero.piston import point_forces
+from fuzzywing.aero.piston import steady_force_coefficients
 from fuzzywing.analysis.registry import AnalysisContext, register_analysis
 from fuzzywing.atmosphere import air_data
 from fuzzywing.structure.base import StructuralModel
@@ -118,7 +118,7 @@ def required_lift(model: StructuralModel, params: Mapping[str, np.ndarray],
 
 def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarray,
          mach: np.ndarray, *, order: int = 2, gamma: np.ndarray | float = 1.4,
-         inertia_accel: np.ndarray | None = None, rigid: bool = False, rtol: float = 1e-11,
+         inertia_accel: np.ndarray | None = None, rigid: bool = False, rtol: float = 1e-10,
          maxiter: int = 200) -> TrimResult:
     """Trim the half wing to ``lift`` (B,) [N] at air data ``rho``, ``a``, ``mach`` (B,).
 
@@ -147,8 +147,10 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
     b = model.batch
     surf = model.surface
 
+    coef = steady_force_coefficients(surf, mach, rho, a, order, gamma)[:, :, None]
+
     def aero(wx: np.ndarray) -> np.ndarray:
-        return point_forces(surf, None, wx, mach, rho, a, order, gamma)
+        return coef * wx
 
     f_alpha = aero(-np.ones((b, surf.n_points, 1)))  # unit nose-up root angle: dw/dx = -1
     rhs = [model.point_loads(f_alpha)]

@@ -51,7 +51,8 @@ def _check(name: str, value: np.ndarray) -> np.ndarray:
     value = np.asarray(value, dtype=float)
     bad = ~np.isfinite(value) | (value <= 0)
     if np.any(bad):
-        raise DomainError(f"{name} must be positive and finite, found {value[bad].ravel()[0]!r}",
+        found = float(value[bad].ravel()[0])
+        raise DomainError(f"{name} must be positive and finite, found {found:g} (SI)",
                           quantity=name)
     return value
 
@@ -78,6 +79,11 @@ def _unit_beam(n_el: int, n_gauss: int) -> dict[str, np.ndarray]:
         j = slice(e, e + 2)
         kt[j, j] += kte
         mt[j, j] += mte
+    # consistent load of a unit uniform line load, int N^T dy: the rigid-translation column of
+    # the unclamped mass matrix, restricted to the free DOFs (the root reacts the rest)
+    rigid = np.zeros(nb + 2)
+    rigid[0::2] = 1.0
+    line_load = (mb @ rigid)[2:]
     kb, mb, kt, mt = kb[2:, 2:], mb[2:, 2:], kt[1:, 1:], mt[1:, 1:]  # clamp the root node
     lam_b, phi_b = scipy.linalg.eigh(kb, mb)
     lam_t, phi_t = scipy.linalg.eigh(kt, mt)
@@ -87,12 +93,18 @@ def _unit_beam(n_el: int, n_gauss: int) -> dict[str, np.ndarray]:
     eta = ((np.arange(n_el)[:, None] + gx[None, :]) * h).ravel()
     weight = np.tile(gw * h, n_el)
     nw, nth = _interp(eta, n_el)
-    rigid = np.zeros(nb)
-    rigid[0::2] = 1.0
     return {"kb": kb, "mb": mb, "kt": kt, "mt": mt, "lam_b": lam_b, "phi_b": phi_b,
             "lam_t": lam_t, "phi_t": phi_t, "kb_inv": np.linalg.inv(kb),
             "kt_inv": np.linalg.inv(kt), "eta": eta, "weight": weight, "nw": nw, "nt": nth,
-            "mb_rigid": mb @ rigid}
+            "nw_t": np.ascontiguousarray(nw.T), "nt_t": np.ascontiguousarray(nth.T),
+            "line_load": line_load}
+
+
+def _apply(matrix: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """``matrix @ u[b]`` for every sample ``b`` of ``u`` (B, m, k) as one matrix product."""
+    b, m, k = u.shape
+    flat = np.moveaxis(u, 1, 0).reshape(m, b * k)
+    return np.moveaxis((matrix @ flat).reshape(matrix.shape[0], b, k), 0, 1)
 
 
 def _hermite(xi: np.ndarray, h: float) -> np.ndarray:
@@ -251,9 +263,9 @@ class BeamWing(StructuralModel):
         u = np.empty_like(F, dtype=float)
         fb = F[:, :nb] / d[:, :, None]
         u[:, :nb] = (span**3 / self.bending_stiffness)[:, None, None] / d[:, :, None] * \
-            np.matmul(ref["kb_inv"], fb)
+            _apply(ref["kb_inv"], fb)
         u[:, nb:] = (span / self.torsion_stiffness)[:, None, None] * \
-            np.matmul(ref["kt_inv"], F[:, nb:])
+            _apply(ref["kt_inv"], F[:, nb:])
         return u
 
     # -- maps to the aerodynamic points -----------------------------------------------------------
@@ -261,9 +273,7 @@ class BeamWing(StructuralModel):
     def _stations(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Heave ``h`` (B, S, k) and twist ``theta`` (B, S, k) at the spanwise points."""
         ref, nb = self._ref, self._nb
-        h = np.matmul(ref["nw"], u[:, :nb] * self._d[:, :, None])
-        theta = np.matmul(ref["nt"], u[:, nb:])
-        return h, theta
+        return (_apply(ref["nw"], u[:, :nb] * self._d[:, :, None]), _apply(ref["nt"], u[:, nb:]))
 
     def point_displacement(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``w = h + (x_ea - x) theta`` and ``dw/dx = -theta`` at the points, (B, P, k) each."""
@@ -285,8 +295,8 @@ class BeamWing(StructuralModel):
         fh = f4.sum(axis=2)
         ft = np.einsum("bsqk,bq->bsk", f4, arm)
         out = np.empty((bsz, self.n_dof, k))
-        out[:, :nb] = self._d[:, :, None] * np.matmul(ref["nw"].T, fh)
-        out[:, nb:] = np.matmul(ref["nt"].T, ft)
+        out[:, :nb] = self._d[:, :, None] * _apply(ref["nw_t"], fh)
+        out[:, nb:] = _apply(ref["nt_t"], ft)
         return out
 
     # -- responses --------------------------------------------------------------------------------
@@ -329,11 +339,15 @@ class BeamWing(StructuralModel):
         return r
 
     def inertia_loads(self, accel_z: np.ndarray) -> np.ndarray:
-        """DOF loads ``-M r a`` of a uniform upward acceleration ``a`` (B,) [m/s^2]."""
+        """DOF loads of a uniform upward acceleration ``a`` (B,) [m/s^2] of the beam's mass.
+
+        The consistent load of the line load ``-m a`` (``-M r a`` of the unclamped beam on the
+        free DOFs); the additional masses sit at the root and load nothing.
+        """
         a = np.broadcast_to(np.asarray(accel_z, float), (self.batch,))
         out = np.zeros((self.batch, self.n_dof))
         out[:, :self._nb] = -(a * self.mass_per_length * self.semispan)[:, None] * \
-            self._d * self._ref["mb_rigid"][None, :]
+            self._d * self._ref["line_load"][None, :]
         return out
 
 

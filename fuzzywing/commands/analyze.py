@@ -1,0 +1,111 @@
+"""``fuzzywing analyze PROBLEM [--x NAME=VALUE,...] [--json]``: one analysis of one design.
+
+Prints every response (in the paper's units of the example) and the constraint values
+``g_i`` of Eqs. (1)-(7); with ``--json`` one JSON object
+``{"problem", "x", "responses": {name: {"value", "unit"}}, "constraints"}``. ``--x`` values are
+in the paper's unit of each design variable (``fuzzywing show PROBLEM`` lists them).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from typing import Any
+
+from fuzzywing.exceptions import DomainError, UnknownNameError
+from fuzzywing.kernel import Response, analyze
+from fuzzywing.problem import Problem, load_problem
+from fuzzywing.units import from_si
+
+__all__ = ["format_response", "parse_design", "register", "run"]
+
+
+def register(sub: Any) -> None:
+    """Add the ``analyze`` subcommand."""
+    p = sub.add_parser("analyze", help="analyse one design: frequencies, trim, flutter, loads",
+                       description="Run the wing-analysis kernel on one design of a problem and "
+                                   "print the responses (in the paper's units) and the "
+                                   "constraint values g_i (feasible where <= 0).")
+    p.add_argument("problem", help="built-in problem name or path of a problem file")
+    p.add_argument("--x", default="", metavar="NAME=VALUE,...",
+                   help="design variables in the paper's units, e.g. T=1.6,C=18.75 "
+                        "(default: the initial design)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def parse_design(problem: Problem, text: str) -> dict[str, float]:
+    """Parse ``"T=1.6,C=18.75"`` (paper's units) into SI values by design-variable name.
+
+    Raises
+    ------
+    UnknownNameError
+        For a name that is not a design variable.
+    DomainError
+        For a value that is not a finite number.
+
+    """
+    out: dict[str, float] = {}
+    names = problem.design.names
+    for item in filter(None, (s.strip() for s in text.split(","))):
+        name, sep, value = item.partition("=")
+        name = name.strip()
+        if not sep:
+            raise DomainError(f"--x expects NAME=VALUE, found {item!r}", quantity="x")
+        if name not in names:
+            raise UnknownNameError("design variable", name, names)
+        try:
+            v = float(value)
+        except ValueError:
+            raise DomainError(f"design variable {name}: expected a number, found {value!r}",
+                              quantity=name) from None
+        if not math.isfinite(v):
+            raise DomainError(f"design variable {name} must be finite, found {value!r}",
+                              quantity=name)
+        unit = problem.design.variables[names.index(name)].unit
+        out[name] = v / float(from_si(1.0, unit)) if unit else v
+    return out
+
+
+def format_response(response: Response, problem: Problem) -> str:
+    """Format the text table printed by ``fuzzywing analyze``."""
+    d = response.to_dict(0)
+    lines = [f"{problem.name}: {problem.title}", ""]
+    units = dict(zip(problem.design.names, problem.design.units, strict=True))
+    lines.append("design: " + ", ".join(f"{k} = {v:.6g} {units[k]}" for k, v in d["x"].items()))
+    lines += ["", f"{'response':<22} {'value':>28}  unit", "-" * 64]
+    for name, entry in d["responses"].items():
+        v = entry["value"]
+        if isinstance(v, list):
+            text = "[" + ", ".join(_fmt(e) for e in v) + "]"
+        else:
+            text = _fmt(v)
+        lines.append(f"{name:<22} {text:>28}  {entry['unit']}")
+    lines += ["", f"{'constraint g_i':<22} {'value':>12}  status", "-" * 48]
+    for name, g in d["constraints"].items():
+        status = "n/a" if g is None else ("violated" if g > 0 else "ok")
+        lines.append(f"{name:<22} {_fmt(g):>12}  {status}")
+    return "\n".join(lines)
+
+
+def _fmt(v: Any) -> str:
+    if v is None:
+        return "nan"
+    if isinstance(v, bool):
+        return str(v).lower()
+    if isinstance(v, int):
+        return str(v)
+    return f"{v:.6g}"
+
+
+def run(args: argparse.Namespace) -> int:
+    """Load the problem, analyse the design and print the result."""
+    problem = load_problem(args.problem)
+    x = parse_design(problem, args.x)
+    response = analyze(problem, x=x or None)
+    if args.json:
+        print(json.dumps(response.to_dict(0), indent=2))
+    else:
+        print(format_response(response, problem))
+    return 0

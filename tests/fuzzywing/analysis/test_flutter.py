@@ -1,0 +1,229 @@
+"""Flutter: typical-section closed forms, an independent state-space check, the beam wing."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.linalg
+import scipy.optimize
+
+import fuzzywing as fw
+from fuzzywing.analysis.flutter import (
+    DIVERGENCE,
+    FLUTTER,
+    AeroelasticSystem,
+    divergence_mach,
+    find_flutter,
+    track_modes,
+)
+from fuzzywing.atmosphere import air_data
+from fuzzywing.exceptions import DomainError
+from fuzzywing.structure.base import AeroSurface, ModalResult, StructuralModel
+from fuzzywing.structure.beam import CHORD_POINTS, CHORD_SIGN, CHORD_WEIGHTS
+
+GAMMA = 1.4
+RHO, A = 0.2, 300.0  # air data of the typical-section tests [kg/m^3, m/s]
+
+
+class TypicalSection(StructuralModel):
+    """Rigid double-wedge strip (span ``s``) on heave and pitch springs; DOFs (h, alpha).
+
+    Elastic axis at mid-chord; the centre of gravity ``d`` aft of it.
+    """
+
+    def __init__(self, chord=2.0, tau=0.05, span=1.0, mass=200.0, radius=0.5, d=0.0,
+                 k_h=2.0e5, k_a=4.0e5):
+        self.batch, self.n_dof = 1, 2
+        self.c, self.s, self.d = chord, span, d
+        i_cg = mass * (radius * chord / 2) ** 2
+        self._m = np.array([[mass, -mass * d], [-mass * d, i_cg + mass * d**2]])
+        self._k = np.diag([k_h, k_a])
+        x = chord * CHORD_POINTS[None, :]
+        self.surface = AeroSurface(x=x, y=np.zeros_like(x),
+                                   area=(span * chord * CHORD_WEIGHTS)[None, :],
+                                   thickness_slope=(tau * CHORD_SIGN)[None, :],
+                                   chord=np.full_like(x, chord),
+                                   pitch_axis_x=np.array([chord / 2]))
+        self.tip_vector = np.array([[1.0, 0.0]])
+        self.structural_mass = np.array([mass])
+        self.attached_mass = np.zeros(1)
+        self._arm = chord / 2 - x  # x_ea - x
+
+    def mass_matrix(self):
+        return self._m[None]
+
+    def stiffness_matrix(self):
+        return self._k[None]
+
+    def modes(self, n):
+        lam, phi = scipy.linalg.eigh(self._k, self._m)
+        return ModalResult(np.sqrt(lam)[None, :n], phi[None, :, :n])
+
+    def static_solve(self, F):
+        return np.linalg.solve(self._k, F)
+
+    def point_displacement(self, u):
+        w = u[:, 0:1, :] + self._arm[:, :, None] * u[:, 1:2, :]
+        return w, np.broadcast_to(-u[:, 1:2, :], w.shape)
+
+    def point_loads(self, f):
+        return np.stack([f.sum(axis=1), np.einsum("bpk,bp->bk", f, self._arm)], axis=1)
+
+    def stress(self, u):
+        return np.abs(u[:, 0, :])
+
+    def station_vector(self, y):
+        return np.array([[1.0, 0.0]])
+
+    def inertia_loads(self, accel_z):
+        return -self._m[None, :, 0] * np.asarray(accel_z)[:, None]
+
+
+def system_of(model, order=2, zeta=0.0, n=None):
+    modal = model.modes(n or model.n_dof)
+    return AeroelasticSystem.from_model(model, modal, np.array([RHO]), np.array([A]),
+                                        order=order, gamma=GAMMA, damping_ratio=zeta)
+
+
+def hand_state_matrix(ts, mach, order):
+    """State matrix in (h, alpha) from the chord integrals of piston theory worked by hand.
+
+    F_h = -2 rho a s [c h' + E alpha' - U c alpha], F_a = -2 rho a s [E h' + c^3/12 alpha'
+    - U E alpha], E = (gamma+1) M tau c^2 / 8 for second order (0 for first).
+    """
+    c, s, u = ts.c, ts.s, mach * A
+    tau = ts.surface.thickness_slope[0, 0]
+    e = (GAMMA + 1) * mach * tau * c**2 / 8 if order >= 2 else 0.0
+    ka = 2 * RHO * A * s * np.array([[0.0, -u * c], [0.0, -u * e]])
+    da = 2 * RHO * A * s * np.array([[c, e], [e, c**3 / 12]])
+    minv = np.linalg.inv(ts._m)
+    return np.block([[np.zeros((2, 2)), np.eye(2)], [-minv @ (ts._k + ka), -minv @ da]])
+
+
+def test_typical_section_divergence_closed_form():
+    # k_alpha = q S C_La e with C_La = 4/M, e = (gamma+1) M tau c / 8 (second-order AC shift):
+    # q_D = 2 k_alpha / (S (gamma+1) tau c), independent of M; M_D = sqrt(2 q_D / (rho a^2))
+    ts = TypicalSection(tau=0.05, k_a=4.0e5, k_h=2.0e7)
+    q_d = 2 * 4.0e5 / (ts.s * ts.c * (GAMMA + 1) * 0.05 * ts.c)
+    m_d = np.sqrt(2 * q_d / (RHO * A**2))
+    assert divergence_mach(system_of(ts), mach_max=40.0)[0] == pytest.approx(m_d, rel=1e-9)
+
+
+@pytest.mark.parametrize("order", [2, 3])
+def test_typical_section_flutter_matches_independent_state_space(order):
+    ts = TypicalSection(d=0.1, tau=0.04)
+    res = find_flutter(system_of(ts, order), mach_max=40.0)
+    assert res.found[0] and res.kind[0] == FLUTTER
+    if order == 3:  # hand matrices are second order; third order only checked for a result
+        return
+
+    def growth(m):
+        return np.linalg.eigvals(hand_state_matrix(ts, m, 2)).real.max()
+
+    grid = np.linspace(1.0, 40.0, 400)
+    j = np.flatnonzero([growth(m) > 0 for m in grid])[0]
+    ref = scipy.optimize.brentq(growth, grid[j - 1], grid[j], xtol=1e-12)
+    assert res.mach[0] == pytest.approx(ref, rel=1e-7)
+    lam = np.linalg.eigvals(hand_state_matrix(ts, ref, 2))
+    assert res.frequency[0] == pytest.approx(abs(lam[np.argmax(lam.real)].imag), rel=1e-5)
+
+
+def test_first_order_coincident_axes_no_flutter():
+    # negative test (PHYSICS): first order with elastic axis, centre of gravity and aerodynamic
+    # centre at mid-chord has no bending-torsion coupling: no flutter at any Mach number
+    ts = TypicalSection(d=0.0)
+    res = find_flutter(system_of(ts, order=1), mach_max=60.0)
+    assert not res.found[0] and res.mach[0] == 60.0 and np.isnan(res.frequency[0])
+    assert res.kind[0] == 0 and np.all(res.modes[0] == -1)
+
+
+@pytest.fixture(scope="module")
+def beam_system():
+    problem = fw.load_problem("example1")
+    params = {k: np.atleast_1d(float(v.value)) for k, v in problem.params.items()}
+    from fuzzywing.structure import build_model
+
+    model = build_model(problem, problem.design.x0[None], params)
+    air = air_data(params)
+
+    def make(order=2, n=4, zeta=0.0):
+        return AeroelasticSystem.from_model(model, model.modes(n), air.density,
+                                            air.speed_of_sound, order=order, gamma=air.gamma,
+                                            damping_ratio=zeta), model.modes(n)
+
+    return make
+
+
+def test_beam_first_order_has_no_flutter(beam_system):
+    # the double wedge's elastic axis, centroid and first-order AC coincide at mid-chord
+    system, _ = beam_system(order=1)
+    res = find_flutter(system, mach_max=30.0)
+    assert not res.found[0] and res.mach[0] == res.mach_limit == 30.0
+
+
+def test_beam_flutter_hurwitz_equals_eig_and_coalescence(beam_system):
+    system, modal = beam_system()
+    h = find_flutter(system, method="hurwitz")
+    e = find_flutter(system, method="eig")
+    assert h.found[0] and h.kind[0] == FLUTTER
+    assert h.mach[0] == pytest.approx(e.mach[0], rel=1e-8)
+    # bending 1 and torsion 1 coalesce; the frequency lies between their natural frequencies
+    assert tuple(h.modes[0]) == (0, 1)
+    assert [modal.kinds[0][i] for i in h.modes[0]] == ["bending 1", "torsion 1"]
+    assert modal.omega[0, 0] < h.frequency[0] < modal.omega[0, 1]
+    # stable just below, unstable just above
+    lam_lo = system.eigenvalues(h.mach[0] * (1 - 1e-6)).real.max()
+    lam_hi = system.eigenvalues(h.mach[0] * (1 + 1e-6)).real.max()
+    assert lam_lo < 0 < lam_hi
+
+
+def test_beam_flutter_converges_with_grid_and_modes(beam_system):
+    system, _ = beam_system()
+    machs = [find_flutter(system, grid_points=g).mach[0] for g in (8, 30, 120)]
+    np.testing.assert_allclose(machs, machs[1], rtol=1e-8)  # the root, not the grid, decides
+    by_modes = [find_flutter(beam_system(n=n)[0]).mach[0] for n in (2, 4, 6, 8)]
+    diffs = np.abs(np.diff(by_modes))
+    assert diffs[-1] < diffs[0] and diffs[-1] < 1e-2 * by_modes[-1]
+
+
+def test_beam_no_flutter_below_limit_is_a_flag(beam_system):
+    system, _ = beam_system()
+    res = find_flutter(system, mach_max=5.0)
+    assert not res.found[0] and res.mach[0] == 5.0 and np.isnan(res.frequency[0])
+
+
+def test_structural_damping_delays_flutter(beam_system):
+    m0 = find_flutter(beam_system(zeta=0.0)[0]).mach[0]
+    m2 = find_flutter(beam_system(zeta=0.02)[0]).mach[0]
+    assert m2 > m0
+    with pytest.raises(DomainError):
+        beam_system(zeta=-0.1)
+
+
+def test_track_modes_follows_the_coalescing_branches(beam_system):
+    system, _ = beam_system()
+    mf = find_flutter(system).mach[0]
+    grid = np.linspace(1.0, mf + 1.0, 60)
+    branches = track_modes(system, grid)[:, 0, :]  # (G, n)
+    # branch 0 starts at bending 1, branch 1 at torsion 1; their frequencies approach each other
+    gap = np.abs(branches[:, 1].imag - branches[:, 0].imag)
+    assert gap[-1] < 0.5 * gap[0]
+    # one of the two branches crosses into the right half plane between the grid points at M_F
+    k = np.searchsorted(grid, mf)
+    crossed = (branches[k - 1, :2].real < 0) & (branches[k, :2].real > 0)
+    assert crossed.any()
+
+
+def test_bad_search_range(beam_system):
+    system, _ = beam_system()
+    with pytest.raises(DomainError):
+        find_flutter(system, mach_min=5.0, mach_max=2.0)
+
+
+def test_divergence_reported_when_first(beam_system):
+    # a typical section with very stiff heave, soft pitch and no mass coupling diverges first
+    ts = TypicalSection(d=0.0, k_a=1.0e4, k_h=1.0e9)
+    res = find_flutter(system_of(ts), mach_max=40.0)
+    assert res.found[0] and res.kind[0] == DIVERGENCE and res.frequency[0] == 0.0
+    assert res.mach[0] == pytest.approx(divergence_mach(system_of(ts), mach_max=40.0)[0],
+                                        rel=1e-7)

@@ -1,0 +1,129 @@
+"""Static aeroelastic trim: rigid closed forms, a direct solve of the coupled system, readings."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import fuzzywing as fw
+from fuzzywing.analysis.trim import (
+    LBF,
+    SLUG,
+    additional_mass,
+    gross_weight,
+    load_factor,
+    required_lift,
+    trim,
+)
+from fuzzywing.atmosphere import air_data
+from fuzzywing.exceptions import UnknownNameError
+from fuzzywing.structure import build_model
+from fuzzywing.units import G0
+
+FT = 0.3048
+PSF = LBF / FT**2
+
+
+@pytest.fixture(scope="module")
+def setup():
+    problem = fw.load_problem("example1")
+    params = {k: np.atleast_1d(float(v.value)) for k, v in problem.params.items()}
+    model = build_model(problem, problem.design.x0[None], params)
+    return problem, params, model, air_data(params)
+
+
+def test_readings_of_table1(setup):
+    problem, params, model, _ = setup
+    # slug reading: 279.25466 + 139.62733 + 210.75 slug = 20,258 lb of weight
+    assert additional_mass(params, "slug")[0] * G0 / LBF == pytest.approx(
+        629.63199 * SLUG * G0 / LBF, rel=1e-12)
+    assert SLUG == pytest.approx(14.5939029372, rel=1e-10)  # NIST SP 811
+    assert additional_mass(params, "weight")[0] * G0 / LBF == pytest.approx(629.63199, rel=1e-9)
+    with pytest.raises(UnknownNameError):
+        additional_mass(params, "stone")
+    # PHYSICS: gross weight 2 x 9,321 + 20,258 = 38,900 lb; n = 3; semispan lift 58,350 lb
+    w = gross_weight(model, params, problem.options)[0] / LBF
+    assert w == pytest.approx(2 * model.structural_mass[0] * G0 / LBF + 20258.0, rel=1e-4)
+    assert w == pytest.approx(38900.0, rel=2e-3)
+    assert load_factor(params, {"load_factor_includes_1g": True})[0] == 3.0
+    assert load_factor(params, {"load_factor_includes_1g": False})[0] == 2.0
+    assert required_lift(model, params, problem.options)[0] / LBF == pytest.approx(58350.0,
+                                                                                   rel=2e-3)
+
+
+def test_rigid_trim_closed_form(setup):
+    problem, params, model, air = setup
+    lift = required_lift(model, params, problem.options)
+    res = trim(model, lift, air.density, air.speed_of_sound, air.mach, rigid=True)
+    q = air.dynamic_pressure[0]
+    area = model.chord[0] * model.semispan[0]
+    # C_L = 4 alpha / M (strip piston theory): alpha = L M / (4 q S)
+    assert res.root_aoa[0] == pytest.approx(lift[0] * air.mach[0] / (4 * q * area), rel=1e-12)
+    # uniform lift w = L / span: tip w L^4 / (8 EI), root stress (L span / 2) (T/2) / I
+    wl = lift[0] / model.semispan[0]
+    assert res.tip_deflection[0] == pytest.approx(
+        wl * model.semispan[0] ** 4 / (8 * model.bending_stiffness[0]), rel=1e-9)
+    sig = lift[0] * model.semispan[0] / 2 * model.section.extreme_fibre[0] / \
+        model.section.inertia[0]
+    assert res.stress[0] == pytest.approx(sig, rel=1e-3)  # 20 elements: O(h^2) at the root
+    # PHYSICS's measurement of the same reading: alpha_0 = 0.0378 rad
+    assert res.root_aoa[0] == pytest.approx(0.0378, abs=1e-4)
+
+
+def test_elastic_trim_equals_direct_solve(setup):
+    problem, params, model, air = setup
+    lift = required_lift(model, params, problem.options)
+    res = trim(model, lift, air.density, air.speed_of_sound, air.mach, order=2)
+    assert res.converged[0] and res.nit < 20
+    # the coupled system assembled densely: (K + A_s) u = alpha F_a, lift(u, alpha) = L
+    n = model.n_dof
+    eye = np.eye(n)[None]
+    _, wx = model.point_displacement(eye)  # (1, P, n)
+    from fuzzywing.aero.piston import steady_force_coefficients
+
+    c = steady_force_coefficients(model.surface, air.mach, air.density, air.speed_of_sound, 2,
+                                  air.gamma)  # f = c * wx
+    a_s = -model.point_loads(c[:, :, None] * wx)[0]
+    f_a = model.point_loads(-c[:, :, None])[0, :, 0]
+    mat = np.zeros((n + 1, n + 1))
+    mat[:n, :n] = model.stiffness_matrix()[0] + a_s
+    mat[:n, n] = -f_a
+    mat[n, :n] = (c[:, :, None] * wx).sum(axis=1)[0]
+    mat[n, n] = -c.sum()
+    rhs = np.zeros(n + 1)
+    rhs[n] = lift[0]
+    sol = np.linalg.solve(mat, rhs)
+    assert res.root_aoa[0] == pytest.approx(sol[n], rel=1e-9)
+    np.testing.assert_allclose(res.u[0], sol[:n], rtol=1e-8, atol=1e-12)
+    # nose-up elastic twist (aerodynamic centre ahead of the elastic axis) lowers alpha_0
+    rigid = trim(model, lift, air.density, air.speed_of_sound, air.mach, rigid=True)
+    assert res.root_aoa[0] < rigid.root_aoa[0]
+    assert 0.95 < res.rigid_lift_fraction[0] < 1.0
+
+
+def test_inertia_relief_lowers_stress(setup):
+    problem, params, model, air = setup
+    lift = required_lift(model, params, problem.options)
+    base = trim(model, lift, air.density, air.speed_of_sound, air.mach)
+    relief = trim(model, lift, air.density, air.speed_of_sound, air.mach,
+                  inertia_accel=np.array([3 * G0]))
+    assert relief.stress[0] < base.stress[0]
+    assert relief.tip_deflection[0] < base.tip_deflection[0]
+
+
+def test_trim_beyond_divergence_is_flagged(setup):
+    problem, params, model, air = setup
+    # far above the divergence Mach number (about 12 at this altitude) the iteration diverges
+    res = trim(model, np.array([1e5]), air.density, air.speed_of_sound, np.array([25.0]),
+               maxiter=30)
+    assert not res.converged[0] and np.isnan(res.root_aoa[0])
+
+
+def test_table2_steady_state_readings(setup):
+    # Table 2 initial: alpha_0 = [0.03891 0.0392] rad, sigma_s = [2.9377e6 2.9596e6] lb/ft^2;
+    # docs/example1.md explains the 5 % (alpha) and 2 % (stress) differences
+    problem, params, model, air = setup
+    lift = required_lift(model, params, problem.options)
+    res = trim(model, lift, air.density, air.speed_of_sound, air.mach)
+    assert res.root_aoa[0] == pytest.approx(0.03906, rel=0.06)
+    assert res.stress[0] / PSF == pytest.approx(2.9487e6, rel=0.03)

@@ -1,0 +1,117 @@
+"""The kernel analyze(): responses, constraints, vectorization, purity, bad input."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import fuzzywing as fw
+from fuzzywing.exceptions import DomainError, UnknownNameError
+from fuzzywing.units import ureg
+
+FT = 0.3048
+CORE = ("trim", "flutter")  # the analyses of this issue (the dynamic loads have their own)
+
+
+@pytest.fixture(scope="module")
+def problem():
+    return fw.load_problem("example1")
+
+
+def test_initial_design_responses(problem):
+    r = fw.analyze(problem, analyses=CORE)
+    for name in ("flutter_mach", "frequencies", "tip_deflection", "root_aoa", "stress_steady"):
+        assert name in r and r[name].shape[0] == 1
+    # Table 2 initial design: omega_1 = 29.92, omega_2 = 82.09 rad/s (within 2 %)
+    np.testing.assert_allclose(r["frequencies"][0], [29.9256, 82.1114], rtol=0.02)
+    assert r.display_units["tip_deflection"] == "ft"
+    assert r.in_paper_units("tip_deflection")[0] == pytest.approx(r["tip_deflection"][0] / FT)
+    # g_i of Eqs. (1)-(4) from the limits of Table 2
+    g = r.constraints
+    assert g["frequency_1_lower"][0] == pytest.approx(12.5664 / r["frequencies"][0, 0] - 1)
+    assert g["frequency_2_upper"][0] == pytest.approx(r["frequencies"][0, 1] / 150.7968 - 1)
+    assert g["root_aoa"][0] == pytest.approx(r["root_aoa"][0] / 0.05 - 1)
+    assert r.maxcv[0] == 0.0
+    assert r.objective[0] == r["flutter_mach"][0] and r["flutter_found"][0]
+
+
+def test_batch_equals_one_by_one(problem):
+    rng = np.random.default_rng(7)
+    e = problem.value("material.youngs_modulus") * (1 + 0.03 * rng.standard_normal(5))
+    rho = problem.value("flight.density") * (1 + 0.02 * rng.standard_normal(5))
+    x = np.column_stack([1.6 + 0.1 * rng.standard_normal(5), 18.75 + rng.standard_normal(5)])
+    x = x * FT
+    batch = fw.analyze(problem, x, {"material.youngs_modulus": e, "flight.density": rho},
+                       analyses=CORE, chunk_size=2)
+    assert batch.batch == 5
+    for i in range(5):
+        one = fw.analyze(problem, x[i], {"material.youngs_modulus": e[i],
+                                         "flight.density": rho[i]}, analyses=CORE)
+        for name in ("flutter_mach", "root_aoa", "stress_steady", "tip_deflection"):
+            assert batch[name][i] == pytest.approx(one[name][0], rel=1e-8)
+        np.testing.assert_allclose(batch["frequencies"][i], one["frequencies"][0], rtol=1e-12)
+
+
+def test_design_as_mapping_and_purity(problem):
+    a = fw.analyze(problem, {"T": 1.5 * FT}, analyses=CORE)
+    b = fw.analyze(problem, np.array([1.5 * FT, problem.design.x0[1]]), analyses=CORE)
+    assert a["flutter_mach"][0] == b["flutter_mach"][0]
+    # no state carried between calls
+    c = fw.analyze(problem, {"T": 1.5 * FT}, analyses=CORE)
+    assert c["flutter_mach"][0] == a["flutter_mach"][0]
+    assert problem.options["flutter_modes"] == 4  # options overrides do not leak
+    fw.analyze(problem, analyses=CORE, options={"flutter_modes": 6})
+    assert problem.options["flutter_modes"] == 4
+
+
+def test_options_override(problem):
+    first = fw.analyze(problem, analyses=CORE, options={"piston_order": 1})
+    assert not first["flutter_found"][0]
+    assert first["flutter_mach"][0] == problem.options["flutter_mach_max"]
+    thin = fw.analyze(problem, analyses=("modal",), options={"section_model": "thin_wall"})
+    assert thin["frequencies"][0, 0] == pytest.approx(30.22, rel=2e-3)  # PHYSICS measurement
+
+
+def test_json_shape_and_units(problem):
+    d = fw.analyze(problem, analyses=CORE).to_dict()
+    json.dumps(d)
+    assert set(d) == {"problem", "x", "responses", "constraints"}
+    assert d["x"] == {"T": pytest.approx(1.6), "C": pytest.approx(18.75)}
+    for entry in d["responses"].values():
+        ureg.Quantity(1.0, entry["unit"])  # pint parses every unit string
+    assert isinstance(d["responses"]["frequencies"]["value"], list)
+
+
+@pytest.mark.parametrize("params,quantity", [
+    ({"material.youngs_modulus": 0.0}, "material.youngs_modulus"),
+    ({"flight.density": np.nan}, "flight.density"),
+    ({"flight.speed_of_sound": -1.0}, "flight.speed_of_sound"),
+    ({"geometry.semispan": np.array([1.0, np.inf])}, "geometry.semispan")])
+def test_bad_params_raise_domain_error(problem, params, quantity):
+    with pytest.raises(DomainError) as info:
+        fw.analyze(problem, params=params, analyses=CORE)
+    assert info.value.quantity == quantity
+    assert quantity in str(info.value)
+
+
+@pytest.mark.parametrize("x,quantity", [({"T": 0.0}, "T"), ({"C": -2.0}, "C"),
+                                        ({"T": np.nan}, "T"), ({"C": np.inf}, "C")])
+def test_bad_design_raises_domain_error(problem, x, quantity):
+    with pytest.raises(DomainError) as info:
+        fw.analyze(problem, x, analyses=CORE)
+    assert info.value.quantity == quantity
+
+
+def test_unknown_names(problem):
+    with pytest.raises(UnknownNameError, match="material.youngs_modulus"):
+        fw.analyze(problem, params={"material.young": 1.0})
+    with pytest.raises(UnknownNameError):
+        fw.analyze(problem, {"S": 1.0})
+    with pytest.raises(UnknownNameError, match="flutter"):
+        fw.analyze(problem, analyses=["fluter"])
+    with pytest.raises(DomainError):
+        fw.analyze(problem, np.ones((2, 3)))
+    with pytest.raises(TypeError):
+        fw.analyze("example1")
