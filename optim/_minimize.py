@@ -68,6 +68,7 @@ def _run_slsqp(fun: Callable, x0: Any, args: tuple, jac: Any, bounds: Any, const
 #: name -> runner; every runner takes the arguments of :func:`minimize` in the same order.
 METHODS: dict[str, Callable[..., OptimResult]] = {
     "sqp": _run_sqp,
+    "penalty": _run_penalty,
     "slsqp": _run_slsqp,
 }
 

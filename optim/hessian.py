@@ -27,13 +27,18 @@ class DampedBFGS:
     ----------
     n : int
         Number of variables.
+    scale_first : bool
+        Scale the identity by ``y^T y / s^T y`` before the first update.
 
     """
 
-    def __init__(self, n: int) -> None:
+    def __init__(self, n: int, scale_first: bool = False) -> None:
         self.B = np.eye(n)
         self.updates = 0
         self.damped = 0
+        # Shanno-Phua scaling of the identity before the first update is optional: on the
+        # Hock-Schittkowski set it cost more evaluations than it saved, so it is off by default
+        self.scale_first = scale_first
 
     def reset(self) -> None:
         """Back to the identity (used after a failed line search)."""
@@ -45,7 +50,7 @@ class DampedBFGS:
         ss = float(s @ s)
         if ss == 0.0 or not np.all(np.isfinite(y)):
             return False
-        if self.updates == 0:
+        if self.updates == 0 and self.scale_first:
             # scale the identity to the curvature seen along the first step (Shanno & Phua
             # 1978; Nocedal & Wright Eq. 6.20) so the first update starts at the right size
             sy = float(s @ y)

@@ -196,7 +196,9 @@ def minimize_sqp(nlp: NLP, opts: SQPOptions,
                 hess.bfgs.reset()
                 ls_resets += 1
                 continue
-            status = 3
+            # in elastic mode no step reducing the penalised violation exists: the point is a
+            # local minimiser of the violation, i.e. the problem looks infeasible from here
+            status = 2 if elastic and viol > opts.ctol else 3
             break
         alpha, x_new, f_new, raw_new, soc_used = ls
         ce_new, ci_new = nlp.cons(x_new, raw_new)
@@ -299,6 +301,8 @@ def _line_search(nlp: NLP, x: Array, d: Array, f: float, phi0: float, D: float,
                  use_soc: bool) -> tuple[float, Array, float, list[Array], bool] | None:
     """Backtracking on the l1 merit function with one second-order correction."""
     lb, ub = nlp.lb, nlp.ub
+    viol0 = float(np.max(qp.b_in, initial=0.0)) if qp.b_in.size else 0.0
+    viol0 = max(viol0, float(np.max(np.abs(qp.b_eq), initial=0.0)) if qp.b_eq.size else 0.0)
 
     def merit_at(z: Array) -> tuple[float, float, list[Array]]:
         fz = nlp.f(z)
@@ -315,8 +319,11 @@ def _line_search(nlp: NLP, x: Array, d: Array, f: float, phi0: float, D: float,
         phit, ft, rt = merit_at(xt)
         if phit <= phi0 + ARMIJO * alpha * D:
             return alpha, xt, ft, rt, False
-        if k == 0 and use_soc and np.isfinite(phit):
-            cet, cit = nlp.cons(xt, rt)
+        cet, cit = nlp.cons(xt, rt) if np.isfinite(phit) else (None, None)
+        if (k == 0 and use_soc and cet is not None and cit is not None
+                and NLP.violation(cet, cit) > viol0):
+            # Maratos effect: the unit step was rejected because the constraint violation grew
+            # (curvature the linearisation missed); correct for it before shortening the step
             soc_qp = QP(qp.H, qp.g, JE, -(cet - JE @ d), JI, -(cit - JI @ d), qp.lb, qp.ub)
             sres, _ = solve_qp(soc_qp, opts.qp_solver)
             if sres.ok and sres.d is not None:

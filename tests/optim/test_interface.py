@@ -29,7 +29,7 @@ def test_unknown_option_lists_valid_ones():
 
 
 def test_unknown_method_and_qp_solver_list_available():
-    with pytest.raises(ValueError, match="unknown method 'newton'.*slsqp.*sqp"):
+    with pytest.raises(ValueError, match="unknown method 'newton'.*penalty.*slsqp.*sqp"):
         optim.minimize(rosen, [0.0, 0.0], method="newton")
     with pytest.raises(ValueError, match="unknown qp_solver 'nope'.*clarabel.*osqp"):
         optim.minimize(rosen, [0.0, 0.0], options={"qp_solver": "nope"})
