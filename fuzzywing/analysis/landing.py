@@ -37,7 +37,9 @@ docs/loads.md).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -46,14 +48,24 @@ from fuzzywing.analysis._dynamics import (
     StressRecovery,
     batch_param,
     batch_size,
+    half_airplane_mass,
+    modal_basis,
     modal_data,
     rigid_modal_mass,
     stress_history,
 )
+from fuzzywing.analysis.registry import AnalysisContext, register_analysis
 from fuzzywing.exceptions import DomainError
 from fuzzywing.units import G0
 
-__all__ = ["LandingResult", "landing_response", "tire_deflection_energy"]
+__all__ = [
+    "LandingCase",
+    "LandingResult",
+    "landing_analysis",
+    "landing_of_model",
+    "landing_response",
+    "tire_deflection_energy",
+]
 
 #: Integrator tolerances: the energy-balance check (0.5 %) needs far less, but the peak of the
 #: tire force sets the landing stress and is cheap to resolve.
@@ -348,3 +360,88 @@ def _integrate_one(mg: np.ndarray, om: np.ndarray, zeta: float, bvec: np.ndarray
         break
     dmax = max(dmax, float(d_out.max()))
     return t_out, x_out, d_out, dmax, nfev, True, "ok"
+
+
+# -- the landing case of a structural model ------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class LandingCase:
+    """A landing analysis of a structural model: the result and the derived histories.
+
+    Attributes
+    ----------
+    result : LandingResult
+        The modal time histories.
+    tip_deflection : ndarray (B, k)
+        Elastic tip deflection increment [m].
+    gear_mass : ndarray (B,)
+        Unsprung mass [kg]. sprung_mass : ndarray (B,) the sprung mass in heave [kg].
+
+    """
+
+    result: LandingResult
+    tip_deflection: np.ndarray
+    gear_mass: np.ndarray
+    sprung_mass: np.ndarray
+
+
+def landing_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str, Any],
+                     modes: Any = None, n_out: int = 601) -> LandingCase:
+    """Run the landing case of ``[landing]`` on a structural model (B samples).
+
+    The half airplane (half the trim's gross weight) lands on one main gear at
+    ``landing.gear_station``; the wing keeps ``options["landing_modes"]`` modes (default 1, the
+    paper's first bending mode) with damping ratio ``options["structural_damping"]``.
+
+    Parameters
+    ----------
+    model : StructuralModel
+        The wing (B samples).
+    params : Mapping[str, ndarray]
+        Parameters by dotted key [SI].
+    options : Mapping[str, Any]
+        The problem's options.
+    modes : ModalResult, optional
+        Precomputed modes.
+    n_out : int
+        Output times.
+
+    Returns
+    -------
+    LandingCase
+
+    """
+    n = int(options.get("landing_modes", 1))
+    basis = modal_basis(model, n, modes)
+    b = model.batch
+    unsprung = batch_param("landing.unsprung_weight", params["landing.unsprung_weight"], b,
+                           positive=True) / G0
+    half = half_airplane_mass(model, params, options)
+    sprung = half - unsprung
+    if np.any(sprung <= 0):
+        raise DomainError("the unsprung mass exceeds half the airplane's mass",
+                          quantity="landing.unsprung_weight")
+    res = landing_response(
+        mass=sprung, unsprung_mass=unsprung, sink_velocity=params["landing.sink_velocity"],
+        tire_alpha=params["landing.tire_alpha"], tire_beta=params["landing.tire_beta"],
+        duration=params["landing.duration"], lift_factor=params["landing.lift_factor"],
+        strut_inclination=params["landing.strut_inclination"],
+        horizontal_velocity=params["landing.horizontal_velocity"],
+        damping=float(options.get("structural_damping", 0.0)), omega=basis.omega,
+        coupling=basis.coupling, gear_shape=basis.at_station(params["landing.gear_station"]),
+        stress=basis.stress, n_out=n_out)
+    tip = np.einsum("bn,bnk->bk", basis.tip, res.modal)
+    return LandingCase(result=res, tip_deflection=tip, gear_mass=unsprung, sprung_mass=sprung)
+
+
+@register_analysis("landing", responses={"stress_landing": "Pa", "landing_tire_force": "N",
+                                         "landing_tire_deflection": "m"})
+def landing_analysis(ctx: AnalysisContext) -> dict[str, np.ndarray]:
+    """Landing impact of ``[landing]``: maximum wing stress, tire force and deflection."""
+    case = landing_of_model(ctx.model, ctx.params, ctx.options,
+                            modes=ctx.modes(int(ctx.options.get("landing_modes", 1))))
+    ctx.store["landing"] = case
+    return {"stress_landing": case.result.max_stress,
+            "landing_tire_force": case.result.max_tire_force,
+            "landing_tire_deflection": case.result.max_tire_deflection}

@@ -148,14 +148,25 @@ class RoughnessProfile(RunwayProfile):
         return float(np.sqrt(0.5 * np.sum(self._amps**2)))  # type: ignore[attr-defined]
 
 
+def _scalar(params: Mapping[str, Any], key: str) -> float:
+    """One value of ``key`` for the whole batch (one runway is rolled over by every sample)."""
+    arr = np.asarray(params[key], dtype=float).reshape(-1)
+    name = key.rpartition(".")[2]
+    if arr.size == 0 or not np.all(np.isfinite(arr)):
+        raise DomainError(f"{key} must be finite", quantity=name)
+    if np.ptp(arr) > 1e-12 * max(1.0, float(np.abs(arr).max())):
+        raise DomainError(f"{key} must be the same for every sample of a batch", quantity=name)
+    return float(arr[0])
+
+
 def _one_minus_cosine(params: Mapping[str, Any], options: Mapping[str, Any]) -> RunwayProfile:
-    return OneMinusCosineBump(height=float(params["options.runway.bump_height"]),
-                              length=float(params["options.runway.bump_length"]))
+    return OneMinusCosineBump(height=_scalar(params, "options.runway.bump_height"),
+                              length=_scalar(params, "options.runway.bump_length"))
 
 
 def _psd(params: Mapping[str, Any], options: Mapping[str, Any]) -> RunwayProfile:
-    return RoughnessProfile(coefficient=float(params["options.runway.roughness_coefficient"]),
-                            length=float(params["options.runway.bump_length"]),
+    return RoughnessProfile(coefficient=_scalar(params, "options.runway.roughness_coefficient"),
+                            length=_scalar(params, "options.runway.bump_length"),
                             seed=int(options.get("runway.seed", 1)))
 
 

@@ -40,8 +40,9 @@ the same answer while the oleos stay locked (tested).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.signal
@@ -50,13 +51,25 @@ from fuzzywing.analysis._dynamics import (
     StressRecovery,
     batch_param,
     batch_size,
+    half_airplane_mass,
+    modal_basis,
     modal_data,
     stress_history,
 )
+from fuzzywing.analysis.registry import AnalysisContext, register_analysis
+from fuzzywing.analysis.runway import runway_from_problem
 from fuzzywing.exceptions import DomainError
 from fuzzywing.units import G0
 
-__all__ = ["GearData", "TaxiResult", "default_taxi_duration", "taxi_response"]
+__all__ = [
+    "GearData",
+    "TaxiCase",
+    "TaxiResult",
+    "default_taxi_duration",
+    "taxi_analysis",
+    "taxi_of_model",
+    "taxi_response",
+]
 
 #: Longest settling time added after the gears have crossed the profile [s]: one period of the
 #: slowest mode on the tires, but not more than this.
@@ -520,3 +533,109 @@ def _step_one(ad: np.ndarray, bh: np.ndarray, hmat: np.ndarray, obs: np.ndarray,
         tire[1, kk + 1] = s2 + k2 * (r2 - st[na + 1]) + lam[3]
         oleo[0, kk + 1], oleo[1, kk + 1] = lam[0], lam[1]
     return ok
+
+
+# -- the taxi case of a structural model -------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class TaxiCase:
+    """A taxi analysis of a structural model: the result and derived histories.
+
+    Attributes
+    ----------
+    result : TaxiResult
+        The time histories.
+    tip_deflection : ndarray (B, k)
+        Elastic tip deflection increment [m].
+    profile : RunwayProfile
+        The runway that was rolled over.
+
+    """
+
+    result: TaxiResult
+    tip_deflection: np.ndarray
+    profile: Any
+
+
+def taxi_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str, Any],
+                  modes: Any = None, method: str = "auto") -> TaxiCase:
+    """Run the taxi case of ``[taxi]`` on a structural model (B samples).
+
+    Half-airplane model: the sprung mass is half of ``taxi.airplane_weight`` (Table 3's
+    ``M_3g``) when the problem states it, else half the trim's gross weight, less the unsprung
+    masses; the pitch inertia is half of ``taxi.pitch_inertia`` when stated (Table 3's ``M_4``),
+    else the airplane only heaves. The main gear is on the wing at ``landing.gear_station``; the
+    nose gear enters with half its mass, stiffness, static force and friction. The wing keeps
+    ``taxi.modes`` modes (Table 1: 5) with damping ratio ``taxi.damping``.
+
+    Parameters
+    ----------
+    model : StructuralModel
+        The wing (B samples).
+    params : Mapping[str, ndarray]
+        Parameters by dotted key [SI].
+    options : Mapping[str, Any]
+        The problem's options (``runway_profile`` and ``runway.*``).
+    modes : ModalResult, optional
+        Precomputed modes.
+    method : str
+        See :func:`taxi_response`.
+
+    Returns
+    -------
+    TaxiCase
+
+    """
+    b = model.batch
+
+    def get(key: str, **kw: bool) -> np.ndarray:
+        return batch_param(key, params[key], b, **kw)
+
+    n_modes = get("taxi.modes", positive=True)
+    n = int(round(float(n_modes[0])))
+    if np.any(np.abs(n_modes - n) > 1e-9):
+        raise DomainError("taxi.modes must be one whole number for the batch",
+                          quantity="taxi.modes")
+    basis = modal_basis(model, n, modes)
+    m1 = get("taxi.main_gear_weight", positive=True) / G0
+    m2 = 0.5 * get("taxi.nose_gear_weight", positive=True) / G0
+    if "taxi.airplane_weight" in params:
+        half = 0.5 * get("taxi.airplane_weight", positive=True) / G0
+    else:
+        half = half_airplane_mass(model, params, options)
+    sprung = half - m1 - m2
+    if np.any(sprung <= 0):
+        raise DomainError("the gear masses exceed half the airplane's mass",
+                          quantity="taxi.main_gear_weight")
+    pitch = 0.5 * get("taxi.pitch_inertia", positive=True) if "taxi.pitch_inertia" in params \
+        else None
+    profile = runway_from_problem(params, options)
+    duration = None
+    if "taxi.duration" in params:
+        duration = float(get("taxi.duration", positive=True).max())
+    main = GearData(m1, params["taxi.main_tire_stiffness"], params["taxi.main_static_force"],
+                    params["taxi.main_friction"])
+    nose = GearData(m2, 0.5 * np.asarray(params["taxi.nose_tire_stiffness"], float),
+                    0.5 * np.asarray(params["taxi.nose_static_force"], float),
+                    0.5 * np.asarray(params["taxi.nose_friction"], float))
+    res = taxi_response(
+        airframe_mass=sprung, main=main, nose=nose, speed=params["taxi.speed"],
+        gear_distance=params["taxi.gear_distance"], profile=profile,
+        time_step=params["taxi.time_step"], duration=duration, omega=basis.omega,
+        coupling=basis.coupling, gear_shape=basis.at_station(params["landing.gear_station"]),
+        damping=params["taxi.damping"], pitch_inertia=pitch, stress=basis.stress, method=method)
+    tip = np.einsum("bn,bnk->bk", basis.tip, res.modal)
+    return TaxiCase(result=res, tip_deflection=tip, profile=profile)
+
+
+@register_analysis("taxiing", responses={"stress_taxi": "Pa", "taxi_tire_force": "N",
+                                         "taxi_locked": "dimensionless"})
+def taxi_analysis(ctx: AnalysisContext) -> dict[str, np.ndarray]:
+    """Taxiing over the runway of ``[options].runway_profile``: maximum wing stress."""
+    n = int(round(float(np.asarray(ctx.params["taxi.modes"]).reshape(-1)[0])))
+    case = taxi_of_model(ctx.model, ctx.params, ctx.options, modes=ctx.modes(n))
+    ctx.store["taxiing"] = case
+    return {"stress_taxi": case.result.max_stress,
+            "taxi_tire_force": case.result.tire_force[:, 0, :].max(axis=1),
+            "taxi_locked": case.result.locked}

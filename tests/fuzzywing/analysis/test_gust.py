@@ -159,3 +159,45 @@ def test_bad_gust_length():
     with pytest.raises(DomainError) as err:
         discrete_gust_response(gm, speed=SPEED, u_max=3.0, gust_length=0.0, stress=coef)
     assert err.value.quantity == "gust_length"
+
+
+# -- wired to the structural model (Example 1 beam) -----------------------------------------------
+
+
+def test_example1_gust_takes_the_larger_approach():
+    from fuzzywing import load_problem
+    from fuzzywing.kernel import analyze
+
+    prob = load_problem("example1")
+    res = analyze(prob, analyses=["gust"])
+    big = np.maximum(res["stress_gust_discrete"], res["stress_gust_psd"])
+    np.testing.assert_array_equal(res["stress_gust"], big)
+    assert res["gust_mach"][0] == pytest.approx(0.5, abs=2e-3)
+    assert res.constraints["stress_gust"][0] == pytest.approx(
+        res["stress_gust"][0] / prob.value("limits.stress_gust") - 1.0)
+
+
+def test_example1_long_gust_on_a_heavy_airplane_is_quasi_static():
+    # airplane 1e6 times heavier in a gust 2000 chords long: the plunge's time constant
+    # M V / (q a S) ~ 5e5 s dwarfs the 74 s of the gust, and the first mode responds statically
+    # to the quasi-steady gust lift q a A_p U / V of the points
+    from fuzzywing import load_problem
+    from fuzzywing.analysis._dynamics import modal_basis
+    from fuzzywing.analysis.gust import gust_of_model
+    from fuzzywing.kernel import _params
+    from fuzzywing.structure import build_model
+
+    prob = load_problem("example1")
+    heavy = {"masses.fuselage": prob.value("masses.fuselage") * 1e6, "gust.length_chords": 2000.0}
+    params, _ = _params(prob, heavy, 1)
+    model = build_model(prob, prob.design.x0[None, :], params)
+    case = gust_of_model(model, params, {**prob.options, "gust_aero": "quasi_steady"}, n_out=4001)
+    rho, a = isa(prob.value("gust.altitude"))
+    v = prob.value("gust.forward_velocity")
+    u = prob.value("gust.max_velocity")
+    f = 0.5 * rho * v**2 * lift_slope(v / a) * model.surface.area * u / v  # (1, P) [N]
+    basis = modal_basis(model, 1)
+    load = model.point_loads(f[:, :, None])  # (1, n_dof, 1)
+    q = np.einsum("bdn,bdk->bnk", basis.shapes, load) / basis.omega[:, :, None] ** 2
+    static = basis.stress(q)[0, 0]
+    assert case.discrete.max_stress[0] == pytest.approx(static, rel=2e-3)

@@ -66,7 +66,7 @@ def test_stiff_mode_approaches_the_rigid_airplane():
     alpha, beta = TIRE_EX1
     kw = dict(mass=8822.0, sink_velocity=SINK_EX1, tire_alpha=alpha, tire_beta=beta, duration=0.3)
     exact = tire_deflection_energy(8822.0, SINK_EX1, alpha, beta)
-    res = landing_response(omega=[3000.0], coupling=[40.0], gear_shape=[0.01],
+    res = landing_response(omega=[1000.0], coupling=[40.0], gear_shape=[0.01],
                            stress=np.array([[1e7]]), **kw)
     assert res.max_tire_deflection[0] == pytest.approx(exact, rel=2e-3)
     soft = landing_response(omega=[20.0], coupling=[40.0], gear_shape=[0.01],
@@ -109,3 +109,73 @@ def test_bad_input_names_the_quantity(bad, quantity):
         landing_response(**kw)
     assert err.value.quantity == quantity
     assert quantity in str(err.value)
+
+
+# -- wired to the structural model (Example 1 beam) -----------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def example1():
+    from fuzzywing import load_problem
+
+    return load_problem("example1")
+
+
+def test_modal_coupling_is_complete(example1):
+    # sum over all modes of L_i^2 = F^T M^-1 F with F = M r (Phi Phi^T = M^-1): the wing's
+    # mass in rigid translation, less the share of the clamped root node (one element: < 5 %)
+    from fuzzywing.analysis._dynamics import modal_basis
+    from fuzzywing.kernel import _params
+    from fuzzywing.structure import build_model
+
+    params, _ = _params(example1, None, 1)
+    model = build_model(example1, example1.design.x0[None, :], params)
+    basis = modal_basis(model, model.n_dof)
+    total = np.sum(basis.coupling**2, axis=1)
+    f = model.inertia_loads(np.ones(1))  # -M r
+    exact = np.einsum("bd,bd->b", f, np.linalg.solve(model.mass_matrix(), f[:, :, None])[:, :, 0])
+    np.testing.assert_allclose(total, exact, rtol=1e-9)
+    wing = model.structural_mass + model.attached_mass
+    assert np.all((total < wing) & (total > 0.95 * wing))
+
+
+def test_analyze_reports_landing_stress_and_constraint(example1):
+    from fuzzywing.kernel import analyze
+
+    res = analyze(example1, analyses=["landing"])
+    sigma = res["stress_landing"]
+    assert sigma.shape == (1,) and sigma[0] > 0
+    limit = example1.value("limits.stress_landing")
+    assert res.constraints["stress_landing"][0] == pytest.approx(sigma[0] / limit - 1.0)
+
+
+def test_stiff_wing_lands_like_the_rigid_half_airplane(example1):
+    # E x 1e6: the wing no longer gives way, so the half airplane obeys the energy balance
+    from fuzzywing.analysis._dynamics import half_airplane_mass
+    from fuzzywing.analysis.landing import landing_of_model
+    from fuzzywing.kernel import _params
+    from fuzzywing.structure import build_model
+
+    e = example1.value("material.youngs_modulus") * 1e6
+    params, _ = _params(example1, {"material.youngs_modulus": e, "landing.lift_factor": 1.0}, 1)
+    model = build_model(example1, example1.design.x0[None, :], params)
+    case = landing_of_model(model, params, example1.options)
+    mass = float(half_airplane_mass(model, params, example1.options)[0])
+    exact = tire_deflection_energy(mass, example1.value("landing.sink_velocity"),
+                                   example1.value("landing.tire_alpha"),
+                                   example1.value("landing.tire_beta"))
+    assert case.result.max_tire_deflection[0] == pytest.approx(exact, rel=5e-3)
+
+
+def test_example2_load_cases_run_on_the_finite_element_wing():
+    # the load cases are written against the interface only: the FE wing of Example 2 gets them
+    from fuzzywing import load_problem
+    from fuzzywing.kernel import analyze
+
+    prob = load_problem("example2")
+    res = analyze(prob, analyses=["landing", "taxiing", "gust"])
+    for name in ("stress_landing", "stress_taxi", "stress_gust", "stress_gust_discrete",
+                 "stress_gust_psd"):
+        assert np.isfinite(res[name][0]) and res[name][0] > 0, name
+    for name in ("stress_landing", "stress_taxi", "stress_gust"):
+        assert name in res.constraints

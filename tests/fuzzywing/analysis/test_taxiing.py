@@ -127,3 +127,29 @@ def test_bad_input_names_the_quantity(bad, quantity):
     with pytest.raises(DomainError) as err:
         _sdof(0.002, **bad)
     assert err.value.quantity == quantity
+
+
+# -- wired to the structural model (Example 1 beam) -----------------------------------------------
+
+
+def test_example1_taxi_is_linear_in_the_bump_height():
+    from fuzzywing import load_problem
+    from fuzzywing.kernel import analyze
+
+    prob = load_problem("example1")
+    h = prob.value("options.runway.bump_height")
+    one = analyze(prob, analyses=["taxiing"])
+    two = analyze(prob, analyses=["taxiing"], params={"options.runway.bump_height": 2 * h})
+    assert one["taxi_locked"][0] and two["taxi_locked"][0]  # stays linear: oleos locked
+    assert two["stress_taxi"][0] == pytest.approx(2 * one["stress_taxi"][0], rel=1e-9)
+    assert one.constraints["stress_taxi"][0] == pytest.approx(
+        one["stress_taxi"][0] / prob.value("limits.stress_taxi") - 1.0)
+
+
+def test_example1_taxi_over_the_stochastic_runway():
+    from fuzzywing import load_problem
+    from fuzzywing.kernel import analyze
+
+    prob = load_problem("example1")
+    res = analyze(prob, analyses=["taxiing"], options={"runway_profile": "psd"})
+    assert np.isfinite(res["stress_taxi"][0]) and res["stress_taxi"][0] > 0
