@@ -144,7 +144,17 @@ def _accuracy(qp: QP, d: Array, lam_eq: Array, lam_in: Array, mu: Array) -> tupl
     # multipliers of the wrong sign count as dual infeasibility
     if lam_in.size:
         dres = max(dres, float(np.max(-lam_in, initial=0.0)))
-    return p / pscale, dres / dscale
+    # complementarity: interior-point answers can be primal and dual feasible yet not
+    # complementary (a slightly interior d with positive multipliers)
+    comp = 0.0
+    if lam_in.size:
+        comp = float(np.max(np.abs(lam_in * (qp.A_in @ d - qp.b_in))))
+    with np.errstate(invalid="ignore"):
+        gap_lo = np.where(mu > 0.0, mu * (d - qp.lb), 0.0)
+        gap_up = np.where(mu < 0.0, -mu * (qp.ub - d), 0.0)
+    comp = max(comp, float(np.max(np.abs(gap_lo), initial=0.0)),
+               float(np.max(np.abs(gap_up), initial=0.0)))
+    return p / pscale, max(dres / dscale, comp / (dscale * pscale))
 
 
 def _to_problem(qp: QP) -> qpsolvers.Problem:
