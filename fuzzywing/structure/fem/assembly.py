@@ -122,6 +122,15 @@ class Assembly:
     full_stiffness: tuple[sp.csr_matrix, ...] | None = None
 
     @property
+    def w_points_t(self) -> sp.csr_matrix:
+        """Transpose of :attr:`w_points` (the load map), built once."""
+        cached = self.__dict__.get("_w_points_t")
+        if cached is None:
+            cached = self.w_points.T.tocsr()
+            object.__setattr__(self, "_w_points_t", cached)
+        return cached
+
+    @property
     def n_regions(self) -> int:
         """Number of skin regions."""
         return self.mesh.layout.n_regions

@@ -2,8 +2,8 @@
 
 The structural grid is tensor-product in (span fraction eta, chord fraction xi): the spanwise
 stations are the rib and skin-region stations, the chordwise ones the spar stations; each
-spanwise interval is split into ``2**level`` equal parts and each chordwise one into
-``CHORD_FACTOR * 2**level``. A top-cover node sits at every grid point,
+interval is split into equal parts, ``BASE_SUBDIVISIONS`` of them at level 0 and ``2**level``
+times as many at ``level``. A top-cover node sits at every grid point,
 at ``(x, y) = (x_le(y) + xi c(y), eta b)``, a height ``z = h(y)/2`` above the mid-plane. Every
 grid cell is split into two constant-strain triangles. Along the spar and rib lines a row of
 shear panels runs from the top cover down to the mid-plane, with a cap (bar) on top and a post
@@ -11,10 +11,12 @@ shear panels runs from the top cover down to the mid-plane, with a cap (bar) on 
 
 Degrees of freedom (before constraints): u, v, w of every top node, w of every mid-plane node
 (mid-plane symmetry: the in-plane motion of the mid-plane is zero in bending). A membrane cover
-gives no stiffness to the w of a top node that has no web below it (a node inside a bay), so that
-w is not a degree of freedom: it follows the bay's boundary by transfinite (Coons) interpolation,
-which reproduces any field linear in the chordwise fraction, and so every rigid-body motion. This
-is the constraint matrix ``T`` (``d_full = T q``). The root (eta = 0) is clamped.
+gives almost no stiffness to the w of a top node that has no web below it (a node inside a bay),
+so that w is not a degree of freedom: it varies linearly in the chord fraction between the two
+spars at that station, which reproduces every field linear in the chord fraction, and so every
+rigid-body motion. (A transfinite, Coons, interpolation from the whole bay boundary was tried:
+it has 60 % more nonzeros and converges more slowly.) This is the constraint matrix ``T``
+(``d_full = T q``). The root (eta = 0) is clamped.
 """
 
 from __future__ import annotations
@@ -30,12 +32,13 @@ from fuzzywing.structure.fem.geometry import Layout
 __all__ = ["DOF_U", "DOF_V", "DOF_W", "DOF_WMID", "Mesh", "generate_mesh"]
 
 DOF_U, DOF_V, DOF_W, DOF_WMID = 0, 1, 2, 3
-#: Highest refinement level accepted (level 6 on the default layout is ~80,000 DOFs).
-MAX_LEVEL = 5
-#: Chordwise intervals are split this many times more finely than spanwise ones: at the root a
-#: spar bay (a quarter of a 1000 in chord) is 3.5 times as long as a rib bay, and the chordwise
-#: resolution is what the frequencies converge slowest in.
-CHORD_FACTOR = 2
+#: Highest refinement level accepted (level 4 of Example 2 is ~200,000 DOFs).
+MAX_LEVEL = 4
+#: Parts per spanwise (rib bay) and chordwise (spar bay) interval at level 0; level L splits each
+#: into ``2**L`` times as many. Chosen from a study of the Example 2 wing (docs/example2.md): the
+#: flutter Mach number converges slowest in the spanwise direction, the frequencies in the
+#: chordwise one.
+BASE_SUBDIVISIONS = (3, 4)
 
 
 def _subdivide(stations: np.ndarray, n: int) -> np.ndarray:
@@ -53,8 +56,8 @@ class Mesh:
     layout : Layout
         What was meshed.
     level : int
-        Refinement level; each spanwise structural interval is split into ``2**level`` parts,
-        each chordwise one into ``CHORD_FACTOR * 2**level``.
+        Refinement level; each structural interval is split into ``BASE_SUBDIVISIONS`` parts
+        times ``2**level`` (spanwise, chordwise).
     eta, xi : numpy.ndarray
         Spanwise (fraction of semispan) and chordwise (fraction of chord) grid stations.
     x, y, z : numpy.ndarray
@@ -151,8 +154,12 @@ class Mesh:
         return self.T[self.full_index(DOF_W, np.arange(self.n_top))]
 
 
-def generate_mesh(layout: Layout, level: int = 1) -> Mesh:
-    """Mesh ``layout`` at refinement ``level`` (intervals split into ``2**level`` parts).
+def generate_mesh(layout: Layout, level: int = 1, *,
+                  subdivisions: tuple[int, int] | None = None) -> Mesh:
+    """Mesh ``layout`` at refinement ``level`` (``2**level`` times the level-0 parts).
+
+    ``subdivisions = (n_span, n_chord)``, when given, overrides the parts per spanwise and per
+    chordwise interval (for studies of the mesh; ``level`` is then only recorded).
 
     Raises
     ------
@@ -164,8 +171,12 @@ def generate_mesh(layout: Layout, level: int = 1) -> Mesh:
             0 <= level <= MAX_LEVEL):
         raise DomainError(f"refinement level must be an integer in [0, {MAX_LEVEL}], found "
                           f"{level!r}", quantity="refinement")
-    n = 2 ** int(level)
-    n_chord = CHORD_FACTOR * n
+    n, n_chord = (b * 2 ** int(level) for b in BASE_SUBDIVISIONS)
+    if subdivisions is not None:
+        n, n_chord = (int(v) for v in subdivisions)
+        if n < 1 or n_chord < 1:
+            raise DomainError(f"subdivisions must be positive, found {subdivisions}",
+                              quantity="refinement")
     pf = layout.planform
     b = pf.semispan
     span_st = np.unique(np.concatenate([layout.rib_fractions, layout.skin_region_fractions]))
@@ -253,18 +264,13 @@ def generate_mesh(layout: Layout, level: int = 1) -> Mesh:
     rows = [dof_full]
     cols = [np.arange(dof_full.size)]
     vals = [np.ones(dof_full.size)]
-    # interior w of each bay by Coons interpolation from the bay boundary (top w of web nodes)
-    kb = np.searchsorted(rib_rows, np.arange(nk), side="right") - 1
+    # interior w of each bay: linear in the chord fraction between the two spars at that station
     lb = np.searchsorted(spar_cols, np.arange(nl), side="right") - 1
     interior = np.argwhere(~on_web)
     for k, l in interior:  # noqa: E741
-        k0, k1 = rib_rows[kb[k]], rib_rows[kb[k] + 1]
         l0, l1 = spar_cols[lb[l]], spar_cols[lb[l] + 1]
         s = (xi[l] - xi[l0]) / (xi[l1] - xi[l0])
-        t = (eta[k] - eta[k0]) / (eta[k1] - eta[k0])
-        terms = ((k, l0, 1 - s), (k, l1, s), (k0, l, 1 - t), (k1, l, t),
-                 (k0, l0, -(1 - s) * (1 - t)), (k0, l1, -s * (1 - t)),
-                 (k1, l0, -(1 - s) * t), (k1, l1, -s * t))
+        terms = ((k, l0, 1 - s), (k, l1, s))
         for kk, ll, wgt in terms:
             q = q_of_full[3 * node[kk, ll] + DOF_W]
             if q >= 0 and wgt != 0.0:

@@ -51,16 +51,18 @@ def _layout_key(layout: Layout) -> tuple[Any, ...]:
 
 
 @lru_cache(maxsize=16)
-def _cached(key: tuple[Any, ...], level: int) -> Assembly:
+def _cached(key: tuple[Any, ...], level: int, subdivisions: tuple[int, int] | None) -> Assembly:
     (ly, lx, ty, tx, spars, ribs, skins), depth, es, ec = key
     layout = Layout(Planform(np.array(ly), np.array(lx), np.array(ty), np.array(tx)),
                     np.array(spars), np.array(ribs), np.array(skins), depth, es, ec)
-    return assemble(generate_mesh(layout, level))
+    return assemble(generate_mesh(layout, level, subdivisions=subdivisions))
 
 
-def cached_assembly(layout: Layout, level: int) -> Assembly:
+def cached_assembly(layout: Layout, level: int,
+                    subdivisions: tuple[int, int] | None = None) -> Assembly:
     """Return the :class:`Assembly` of ``layout`` at ``level``, built once per geometry."""
-    return _cached(_layout_key(layout), int(level))
+    subs = None if subdivisions is None else (int(subdivisions[0]), int(subdivisions[1]))
+    return _cached(_layout_key(layout), int(level), subs)
 
 
 def _batch(name: str, value: Any, batch: int) -> np.ndarray:
@@ -93,6 +95,8 @@ class FEWing(StructuralModel):
         Non-structural masses carried by this half wing [kg].
     level : int
         Mesh refinement level.
+    subdivisions : tuple of int, optional
+        Parts per (spanwise, chordwise) interval, overriding ``level`` (mesh studies).
     names : sequence of str, optional
         Design-variable names, used in error messages.
 
@@ -100,9 +104,10 @@ class FEWing(StructuralModel):
 
     def __init__(self, layout: Layout, x: Any, youngs_modulus: Any, density: Any,
                  poissons_ratio: Any, engine_mass: Any, fuel_mass: Any, *,
-                 shear_modulus: Any = None, level: int = 2,
+                 shear_modulus: Any = None, level: int = 0,
+                 subdivisions: tuple[int, int] | None = None,
                  names: tuple[str, ...] | None = None) -> None:
-        self.assembly = A = cached_assembly(layout, level)
+        self.assembly = A = cached_assembly(layout, level, subdivisions)
         self.mesh = A.mesh
         nr = A.n_regions
         x = np.atleast_2d(np.asarray(x, dtype=float))
@@ -149,6 +154,8 @@ class FEWing(StructuralModel):
         self._ks, self._ms = ks, ms
         self.structural_mass = rho * (x @ A.volume)
         self.attached_mass = m_eng + m_fuel
+        #: Modes computed at the first request at least (the flutter analysis's four).
+        self.prefetch_modes = 4
         self._lu: list[spla.SuperLU | None] = [None] * B
         self._modes: dict[int, ModalResult] = {}
 
@@ -204,17 +211,21 @@ class FEWing(StructuralModel):
     def modes(self, n: int) -> ModalResult:
         """Return the ``n`` lowest natural modes of every sample (mass-normalized)."""
         n = int(n)
+        if n < 1:
+            raise DomainError(f"asked for {n} modes", quantity="modes")
         for have, res in self._modes.items():
             if have >= n:
                 return res.truncate(n) if have > n else res
-        omega = np.empty((self.batch, n))
-        shapes = np.empty((self.batch, self.n_dof, n))
+        # one eigen solve serves every later request up to ``prefetch_modes`` modes
+        n_solve = max(n, self.prefetch_modes)
+        omega = np.empty((self.batch, n_solve))
+        shapes = np.empty((self.batch, self.n_dof, n_solve))
         for b in range(self.batch):
-            omega[b], shapes[b] = eigen(self.stiffness_sparse(b), self.mass_sparse(b), n,
+            omega[b], shapes[b] = eigen(self.stiffness_sparse(b), self.mass_sparse(b), n_solve,
                                         lu=self._factor(b))
         res = ModalResult(omega, shapes)
-        self._modes[n] = res
-        return res
+        self._modes[n_solve] = res
+        return res.truncate(n) if n_solve > n else res
 
     def serep(self, n: int, masters: np.ndarray | None = None, b: int = 0) -> Serep:
         """SEREP reduction of sample ``b`` with the ``n`` lowest modes onto transverse masters.
@@ -248,7 +259,7 @@ class FEWing(StructuralModel):
 
     def point_loads(self, f: np.ndarray) -> np.ndarray:
         """Generalized loads (B, n_dof, k) of vertical point forces ``f`` (B, P, k) [N]."""
-        return self._apply(self.assembly.w_points.T.tocsr(), np.asarray(f, dtype=float))
+        return self._apply(self.assembly.w_points_t, np.asarray(f, dtype=float))
 
     # -- responses --
 
@@ -319,10 +330,12 @@ def build(problem: Any, x: np.ndarray, params: Mapping[str, Any]) -> FEWing:
     layout = layout_from_problem(problem, params)
     p = {**problem.nominal(), **dict(params)}
     opts = problem.options
-    level = int(opts.get("refinement", 2))
+    level = int(opts.get("refinement", 0))
     shear = p.get("material.shear_modulus") if "material.shear_modulus" in problem.params else None
-    return FEWing(layout, x, p["material.youngs_modulus"], p["material.density"],
+    wing = FEWing(layout, x, p["material.youngs_modulus"], p["material.density"],
                   p.get("material.poissons_ratio", 0.3),
                   np.asarray(p.get("masses.engines", 0.0)) / G0 / 2.0,
                   np.asarray(p.get("masses.fuel", 0.0)) / G0 / 2.0,
                   shear_modulus=shear, level=level, names=problem.design.names)
+    wing.prefetch_modes = max(int(opts.get("flutter_modes", 4)), 2)
+    return wing

@@ -27,7 +27,9 @@ def box_layout(semispan: float, chord: float, depth_ratio: float, n_ribs: int = 
 
 
 def _fe(level: int, nu: float):
-    m = FEWing(box_layout(L, C, HR), [T_SKIN, T_WEB, A_BAR], E, RHO, nu, 0.0, 0.0, level=level)
+    # level-0 mesh: one part per rib bay, two per spar bay; each level doubles both
+    m = FEWing(box_layout(L, C, HR), [T_SKIN, T_WEB, A_BAR], E, RHO, nu, 0.0, 0.0,
+               subdivisions=(2**level, 2 ** (level + 1)))
     mesh = m.mesh
     tip = [mesh.grid_index(mesh.eta.size - 1, j) for j in range(mesh.xi.size)]
     rows = mesh.w_rows()[tip]

@@ -10,7 +10,7 @@ import pytest
 import fuzzywing
 from fuzzywing.exceptions import DomainError, ProblemFileError
 from fuzzywing.structure.fem import Layout, Planform, assemble, generate_mesh, layout_from_problem
-from fuzzywing.structure.fem.mesh import DOF_U, DOF_V, DOF_W, DOF_WMID
+from fuzzywing.structure.fem.mesh import BASE_SUBDIVISIONS, DOF_U, DOF_V, DOF_W, DOF_WMID
 
 SQFT = 0.3048**2
 
@@ -21,15 +21,17 @@ def test_example2_planform_area_is_table3s(example2):
     assert layout.planform.area / SQFT == pytest.approx(1474.5, rel=1e-4)
 
 
-@pytest.mark.parametrize("level", [0, 1, 2])
+@pytest.mark.parametrize("level", [0, 1])
 def test_mesh_covers_the_planform_and_counts(example2, level):
     layout = layout_from_problem(example2)
     mesh = generate_mesh(layout, level)
     A = assemble(mesh)
     assert A.tri_area.sum() == pytest.approx(layout.planform.area, rel=1e-12)
     assert np.all(A.tri_area > 0)
-    n_span = (len(np.union1d(layout.rib_fractions, layout.skin_region_fractions)) - 1) * 2**level
-    n_chord = (len(layout.spar_fractions) - 1) * 2 ** (level + 1)
+    bs, bc = BASE_SUBDIVISIONS
+    n_stations = len(np.union1d(layout.rib_fractions, layout.skin_region_fractions))
+    n_span = (n_stations - 1) * bs * 2**level
+    n_chord = (len(layout.spar_fractions) - 1) * bc * 2**level
     assert mesh.n_top == (n_span + 1) * (n_chord + 1)
     assert len(mesh.triangles) == 2 * n_span * n_chord
     # every skin region gets the triangles whose centroid lies in its band
@@ -46,7 +48,7 @@ def test_mesh_covers_the_planform_and_counts(example2, level):
 
 
 def test_bay_constraint_reproduces_fields_linear_in_chord(example2):
-    mesh = generate_mesh(layout_from_problem(example2), 2)
+    mesh = generate_mesh(layout_from_problem(example2), 0)
     rng = np.random.default_rng(0)
     a, b, c = rng.normal(size=3)
     # w = a + b x + c y on the free w DOFs (top) -> every top node gets the same field

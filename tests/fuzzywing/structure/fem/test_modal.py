@@ -36,7 +36,7 @@ def test_sparse_shift_invert_matches_dense(example2):
     from fuzzywing.structure.fem.wing import FEWing
 
     m = FEWing(layout_from_problem(example2), example2.design.x0, 70e9, 2700.0, 0.33,
-               2000.0, 9000.0, level=0)
+               2000.0, 9000.0, subdivisions=(1, 2))
     K, M = m.stiffness_sparse(), m.mass_sparse()
     lam = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True, subset_by_index=[0, 4])
     lam_s = np.sort(spla.eigsh(K, k=5, M=M, sigma=0.0)[0])
@@ -72,3 +72,22 @@ def test_transverse_dofs_are_about_a_third(wing):
     # the paper: "reducing its order to one-third" by keeping the transverse DOFs
     frac = wing.mesh.transverse_dofs.size / wing.n_dof
     assert 0.2 < frac < 0.4
+
+
+def test_default_mesh_is_converged_to_two_percent(example2):
+    # issue: the first four frequencies and the flutter Mach number change by less than 2 % on
+    # the next refinement level
+    import fuzzywing
+
+    runs = []
+    for level in (example2.options["refinement"], example2.options["refinement"] + 1):
+        r = fuzzywing.analyze(example2, options={"refinement": level},
+                              analyses=("modal", "flutter"))
+        m = build_model(fuzzywing.kernel.dataclasses.replace(
+            example2, options={**example2.options, "refinement": level}),
+            example2.design.x0[None], example2.nominal())
+        runs.append((m.modes(4).omega[0], float(r["flutter_mach"][0]), m.n_dof))
+    (om0, mf0, n0), (om1, mf1, n1) = runs
+    assert n1 > 3 * n0
+    np.testing.assert_array_less(np.abs(om0 / om1 - 1), 0.02)
+    assert abs(mf0 / mf1 - 1) < 0.02
