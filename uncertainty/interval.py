@@ -32,7 +32,7 @@ relative radius of every intermediate result; truncated results are estimates, n
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -69,8 +69,14 @@ Pair = tuple[FloatArray, FloatArray]
 # --------------------------------------------------------------------------------------------
 # rounding helpers (operate in place on freshly computed arrays of ndim >= 1)
 # --------------------------------------------------------------------------------------------
-def _widen(lo: FloatArray, hi: FloatArray, ulps: float = 1.0) -> Pair:
-    """Move ``lo`` down and ``hi`` up by ``ulps * (eps*|v| + tiny)``, in place."""
+def _widen(
+    lo: FloatArray, hi: FloatArray, ulps: float = 1.0, scratch: FloatArray | None = None
+) -> Pair:
+    """Move ``lo`` down and ``hi`` up by ``ulps * (eps*|v| + tiny)``, in place.
+
+    ``scratch``, if given, is a spare array of the same shape used as workspace (saves an
+    allocation, which costs as much as the arithmetic for large arrays).
+    """
     # one cheap reduction per bound detects any infinity or NaN
     if not (np.isfinite(np.add.reduce(lo, axis=None)) and np.isfinite(np.add.reduce(hi, None))):
         # Slow path, only with infinities or NaN: a product 0*inf (NaN) stands for 0, and an
@@ -79,7 +85,7 @@ def _widen(lo: FloatArray, hi: FloatArray, ulps: float = 1.0) -> Pair:
         hi[np.isnan(hi)] = 0.0
         lo[lo == np.inf] = _MAX
         hi[hi == -np.inf] = -_MAX
-    t = np.abs(lo)
+    t = np.abs(lo, out=scratch) if scratch is not None else np.abs(lo)
     t *= ulps * _EPS
     t += ulps * _TINY
     lo -= t
@@ -136,9 +142,22 @@ def _hull4(p1: FloatArray, p2: FloatArray, p3: FloatArray, p4: FloatArray) -> Pa
 def _mul(x: Pair, y: Pair) -> Pair:
     a, b = x
     c, d = y
-    with np.errstate(invalid="ignore"):  # 0 * inf -> NaN, resolved in _hull4 and _widen
-        lo, hi = _hull4(np.multiply(a, c), np.multiply(a, d), np.multiply(b, c), np.multiply(b, d))
-    return _widen(lo, hi)
+    # The four endpoint products, two buffers reused: allocation of large arrays costs as much
+    # as the arithmetic, so this keeps it to three.
+    with np.errstate(invalid="ignore"):  # 0 * inf -> NaN, resolved below and in _widen
+        p = np.multiply(a, c)
+        q = np.multiply(a, d)
+        lo = np.fmin(p, q)
+        hi = np.fmax(p, q, out=p)
+        # fmin/fmax skip a NaN (0*inf) when another candidate is a number, which is right:
+        # whenever 0*inf appears, 0 or an infinity of the right sign is among the others.
+        np.multiply(b, c, out=q)
+        np.fmin(lo, q, out=lo)
+        np.fmax(hi, q, out=hi)
+        np.multiply(b, d, out=q)
+        np.fmin(lo, q, out=lo)
+        np.fmax(hi, q, out=hi)
+    return _widen(lo, hi, scratch=q)
 
 
 def _div(x: Pair, y: Pair) -> Pair:
@@ -668,43 +687,43 @@ class Interval:
 
     # ---- operators ---------------------------------------------------------------------------
     def __add__(self, other: Any) -> Interval:
-        return np.add(self, other)
+        return _ufunc(np.add, self, other)
 
     def __radd__(self, other: Any) -> Interval:
-        return np.add(other, self)
+        return _ufunc(np.add, other, self)
 
     def __sub__(self, other: Any) -> Interval:
-        return np.subtract(self, other)
+        return _ufunc(np.subtract, self, other)
 
     def __rsub__(self, other: Any) -> Interval:
-        return np.subtract(other, self)
+        return _ufunc(np.subtract, other, self)
 
     def __mul__(self, other: Any) -> Interval:
-        return np.multiply(self, other)
+        return _ufunc(np.multiply, self, other)
 
     def __rmul__(self, other: Any) -> Interval:
-        return np.multiply(other, self)
+        return _ufunc(np.multiply, other, self)
 
     def __truediv__(self, other: Any) -> Interval:
-        return np.divide(self, other)
+        return _ufunc(np.divide, self, other)
 
     def __rtruediv__(self, other: Any) -> Interval:
-        return np.divide(other, self)
+        return _ufunc(np.divide, other, self)
 
     def __pow__(self, other: Any) -> Interval:
-        return np.power(self, other)
+        return _ufunc(np.power, self, other)
 
     def __rpow__(self, other: Any) -> Interval:
-        return np.power(other, self)
+        return _ufunc(np.power, other, self)
 
     def __neg__(self) -> Interval:
-        return np.negative(self)
+        return _ufunc(np.negative, self)
 
     def __pos__(self) -> Interval:
         return self
 
     def __abs__(self) -> Interval:
-        return np.absolute(self)
+        return _ufunc(np.absolute, self)
 
     def __matmul__(self, other: Any) -> Interval:
         return _matmul(self, other)
@@ -723,6 +742,11 @@ class Interval:
         return _matmul(self, other)
 
     __hash__ = None  # type: ignore[assignment]
+
+
+def _ufunc(ufunc: Any, *args: Any) -> Interval:
+    """Call a numpy ufunc that dispatches to :meth:`Interval.__array_ufunc__`."""
+    return cast(Interval, ufunc(*args))
 
 
 def _check_bounds(lo: FloatArray, hi: FloatArray) -> None:

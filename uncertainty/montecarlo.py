@@ -12,14 +12,18 @@ inputs when they are Gaussian; close to it otherwise).
 Samplers: ``"random"`` (independent uniforms), ``"lhs"`` (scipy.stats.qmc.LatinHypercube) and
 ``"sobol"`` (scipy.stats.qmc.Sobol, scrambled). Seeds: ``SeedSequence(seed)`` spawns one child
 for the LHS/Sobol design and one parent whose children seed the chunks of the random sampler,
-so the samples depend on ``seed``, ``n`` and ``chunk_size`` only, never on the executor or the
-number of workers. A fixed seed gives the same uniforms on every call: used inside an optimizer,
+so the samples depend on ``seed``, ``n`` and (random sampler only) ``chunk_size``, never on the
+executor or the number of workers. The samples are drawn in the calling process; the chunks
+that go to the executor carry input arrays and run only the model.
+
+A fixed seed gives the same uniforms on every call: used inside an optimizer,
 that is the method of *common random numbers* (the objective becomes a smooth, deterministic
 function of the design, and differences between designs carry no sampling noise).
 
-Standard errors are those of independent sampling. For LHS and scrambled Sobol points they are
-conservative for smooth integrands (Owen, *Ann. Statist.* 25 (1997), for LHS: variance at most
-``n/(n-1)`` times that of random sampling), not exact.
+Standard errors are those of independent sampling. For LHS they are conservative up to a factor
+``sqrt(n/(n-1))``: the variance of an LHS mean never exceeds ``sigma**2/(n-1)`` (Owen, *J. R.
+Statist. Soc. B* 59 (1997) 541-551). For scrambled Sobol points they usually overstate the error
+of smooth integrands by far, but are no bound.
 """
 
 from __future__ import annotations
@@ -36,7 +40,7 @@ from scipy import stats
 from .exceptions import InputError, UnknownNameError
 from .executors import chunk_slices, run_tasks
 from .interval import Interval
-from .model import Model, check_outputs
+from .model import Model, _call_model
 
 __all__ = [
     "SAMPLERS",
@@ -142,7 +146,7 @@ def correlation_factor(
     if not np.allclose(np.diag(R), 1.0, rtol=0, atol=1e-12) or np.any(np.abs(R) > 1):
         raise InputError("correlation matrix must have a unit diagonal and entries in [-1, 1]")
     try:
-        return np.linalg.cholesky(R)
+        return np.asarray(np.linalg.cholesky(R), dtype=np.float64)
     except np.linalg.LinAlgError as e:
         raise InputError("correlation matrix is not positive definite") from e
 
@@ -159,25 +163,6 @@ def to_inputs(
     for i, dist in enumerate(dists):
         X[:, i] = dist.ppf(U[:, i])
     return X
-
-
-def _mc_chunk(
-    model: Model,
-    names: Sequence[str],
-    dists: Sequence[Any],
-    chol: NDArray[np.float64] | None,
-    constants: Mapping[str, float],
-    source: tuple[str, Any, int],
-) -> tuple[NDArray[np.float64], dict[str, NDArray[np.float64]]]:
-    """One chunk: uniforms (drawn here for the random sampler), inputs, model outputs."""
-    kind, payload, size = source
-    U = _random_chunk(payload, size, len(names)) if kind == "seed" else payload
-    X = to_inputs(U, dists, chol)
-    inputs = {n: X[:, i].copy() for i, n in enumerate(names)}
-    for n, v in constants.items():
-        inputs[n] = np.full(len(X), v, dtype=np.float64)
-    out = check_outputs(model(inputs), len(X))
-    return X, out
 
 
 def run_montecarlo(
@@ -212,18 +197,15 @@ def run_montecarlo(
                 f"FuzzyAlphaCut)"
             )
     chol = correlation_factor(correlation, names)
-    design, chunks = _seeds(seed)
+    # Samples are drawn and mapped to the inputs here, in the calling process (vectorized and
+    # cheap); only the model runs in the chunks. Shipping frozen distributions to workers would
+    # cost more than drawing them: unpickling one rebuilds its scipy generator.
+    U = draw_uniforms(n, len(names), sampler, seed, chunk_size)
+    X = to_inputs(U, dists, chol)
     slices = chunk_slices(n, chunk_size)
-    if sampler == "random":
-        kids = chunks.spawn(len(slices))
-        sources = [("seed", k, s.stop - s.start) for k, s in zip(kids, slices, strict=True)]
-    else:
-        U = _design(sampler, n, len(names), design)
-        sources = [("uniforms", U[s], s.stop - s.start) for s in slices]
-    tasks = [(model, names, dists, chol, constants, src) for src in sources]
-    parts = run_tasks(_mc_chunk, tasks, executor, progress=progress, desc="Monte Carlo")
-    X = np.concatenate([p[0] for p in parts])
-    outputs = {k: np.concatenate([p[1][k] for p in parts]) for k in parts[0][1]}
+    tasks = [(model, names, constants, X[s]) for s in slices]
+    parts = run_tasks(_call_model, tasks, executor, progress=progress, desc="Monte Carlo")
+    outputs = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
     in_dict = {nm: X[:, i] for i, nm in enumerate(names)}
     for nm, v in constants.items():
         in_dict[nm] = np.full(n, v)

@@ -110,6 +110,7 @@ def auto(evaluator: Evaluator, boxes: Sequence[Box], **options: Any) -> list[Int
             opt = optimization(evaluator, [box], warm_start=warm, **opt_options)[0]
             o_lo = np.concatenate([opt.bounds[n].lo.reshape(-1) for n in evaluator.output_shapes])
             o_hi = np.concatenate([opt.bounds[n].hi.reshape(-1) for n in evaluator.output_shapes])
+            assert opt.argmin is not None and opt.argmax is not None
             o_pmin = flatten_points(opt.argmin, evaluator)
             o_pmax = flatten_points(opt.argmax, evaluator)
             take = o_lo < lo

@@ -189,7 +189,13 @@ def optimization(
                         if sense < 0 and val > fhi[k]:
                             fhi[k], pmax[k] = val, obj.best_x
         # nesting: the smaller box's extrema are attained inside this box too
-        if prev_lo is not None and prev_hi is not None and j < len(boxes) - 1:
+        if (
+            prev_lo is not None
+            and prev_hi is not None
+            and prev_pmin is not None
+            and prev_pmax is not None
+            and j < len(boxes) - 1
+        ):
             take = prev_lo < flo
             flo[take], pmin[take] = prev_lo[take], prev_pmin[take]
             take = prev_hi > fhi
