@@ -112,11 +112,13 @@ def _up(v: FloatArray, ulps: float = 1.0) -> FloatArray:
 # kernels: (lo, hi) pairs in, fresh (lo, hi) arrays out
 # --------------------------------------------------------------------------------------------
 def _add(x: Pair, y: Pair) -> Pair:
-    return _widen(np.add(x[0], y[0]), np.add(x[1], y[1]))
+    with np.errstate(over="ignore"):  # an overflowed bound is repaired in _widen
+        return _widen(np.add(x[0], y[0]), np.add(x[1], y[1]))
 
 
 def _sub(x: Pair, y: Pair) -> Pair:
-    return _widen(np.subtract(x[0], y[1]), np.subtract(x[1], y[0]))
+    with np.errstate(over="ignore"):
+        return _widen(np.subtract(x[0], y[1]), np.subtract(x[1], y[0]))
 
 
 def _neg(x: Pair) -> Pair:
@@ -144,7 +146,8 @@ def _mul(x: Pair, y: Pair) -> Pair:
     c, d = y
     # The four endpoint products, two buffers reused: allocation of large arrays costs as much
     # as the arithmetic, so this keeps it to three.
-    with np.errstate(invalid="ignore"):  # 0 * inf -> NaN, resolved below and in _widen
+    # 0 * inf -> NaN and overflow to inf are resolved below and in _widen
+    with np.errstate(invalid="ignore", over="ignore"):
         p = np.multiply(a, c)
         q = np.multiply(a, d)
         lo = np.fmin(p, q)
@@ -165,8 +168,9 @@ def _div(x: Pair, y: Pair) -> Pair:
     c, d = y
     zero = (c <= 0) & (d >= 0)
     if not zero.any():
-        lo, hi = _hull4(np.divide(a, c), np.divide(a, d), np.divide(b, c), np.divide(b, d))
-        return _widen(lo, hi)
+        with np.errstate(over="ignore", under="ignore"):
+            q = np.divide(a, c), np.divide(a, d), np.divide(b, c), np.divide(b, d)
+        return _widen(*_hull4(*q))
     shape = np.broadcast_shapes(a.shape, c.shape)
     a, b, c, d = (np.broadcast_to(v, shape) for v in (a, b, c, d))
     zero = np.broadcast_to(zero, shape)

@@ -268,3 +268,50 @@ def test_truncation_caps_relative_radius():
     assert q.truncation_cap == pytest.approx(1 / 3)
     with pytest.raises(IntervalError):
         Interval(1.0, 2.0).truncated(-1.0)
+
+
+@settings(max_examples=200, deadline=None)
+@given(interval_and_point(), interval_and_point(), st.floats(0.0, 1.0))
+def test_division_by_zero_containing_interval_encloses(xp, yq, shift):
+    # divisor moved so that it contains zero (interior or endpoint); every p/q with q != 0
+    # must lie in the extended-real result
+    (x, p), (y, q) = xp, yq
+    width = float(y.hi - y.lo)
+    off = float(y.lo) + shift * width
+    y0 = Interval(float(y.lo) - off, float(y.hi) - off)
+    if not y0.contains(0.0):
+        return
+    q0 = q - off
+    r = x / y0
+    if q0 != 0:
+        assert encloses(r, mp(p) / mp(q0))
+
+
+def test_overflow_underflow_and_zero_times_infinity():
+    big = Interval(1e308) * Interval(10.0)  # exact 1e309 is beyond the largest float
+    assert float(big.lo) <= np.finfo(float).max and float(big.hi) == math.inf
+    tiny = Interval(1e-200) * Interval(1e-200)  # exact 1e-400 underflows to 0
+    assert float(tiny.lo) < 0.0 < float(tiny.hi)
+    z = Interval(0.0) * Interval(-math.inf, math.inf)  # 0 times anything is 0
+    assert z.contains(0.0) and float(z.hi - z.lo) < 1e-300
+    h = Interval(0.0, 2.0) * Interval(3.0, math.inf)
+    assert float(h.lo) <= 0.0 and float(h.hi) == math.inf
+
+
+def test_interval_exponents_and_constructors():
+    x = Interval(1.0, 2.0)
+    r = x ** Interval(2.0, 3.0)  # increasing in both on x >= 1: [1, 8]
+    assert r.contains(Interval(1.0, 8.0)) and float(r.hi) < 8 + 1e-12
+    e = 2.0**x  # [2, 4]
+    assert e.contains(Interval(2.0, 4.0)) and float(e.lo) > 2 - 1e-12
+    m = Interval.from_mid_rad([1.0, 2.0], [0.5, 0.0])
+    assert m.contains(Interval([0.5, 2.0], [1.5, 2.0])).all()
+    s = Interval.stack([Interval(0, 1), 2.0, Interval(3, 4)])
+    assert s.shape == (3,) and float(s[1].lo) == 2.0
+    h = Interval.hull_of([[1.0, 5.0], [3.0, -1.0]])
+    np.testing.assert_array_equal(h.lo, [1.0, -1.0])
+    np.testing.assert_array_equal(h.hi, [3.0, 5.0])
+    assert Interval(np.zeros((2, 3))).T.shape == (3, 2)
+    assert "Interval(1.0, 2.0)" == repr(x)
+    with pytest.raises(IntervalError, match="radius"):
+        Interval.from_mid_rad(1.0, -1.0)

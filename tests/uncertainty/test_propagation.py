@@ -185,3 +185,57 @@ def test_arithmetic_rejects_models_that_need_floats():
 
     with pytest.raises(PropagationError, match="interval arithmetic"):
         propagate_interval(needs_float, {"x": Interval(0, 1)}, "arithmetic")
+
+
+@pytest.mark.parametrize("method", ["auto", "optimization"])
+def test_fuzzy_non_monotone_every_level(method):
+    from uncertainty import TriangularFuzzy
+
+    # x = tri(0, 0.3, 1): cut(alpha) = [0.3 alpha, 1 - 0.7 alpha] always contains 0.3, so the
+    # exact range of (x - 0.3)^2 is [0, max((lo - 0.3)^2, (hi - 0.3)^2)]
+    res = propagate(bump, {"x": TriangularFuzzy(0.0, 0.3, 1.0)},
+                    FuzzyAlphaCut(levels=5, method=method))
+    for a in res.levels:
+        lo, hi = 0.3 * a, 1 - 0.7 * a
+        c = res.cut(a)["y"]
+        assert float(c.lo) == pytest.approx(0.0, abs=1e-10)
+        assert float(c.hi) == pytest.approx(max((lo - 0.3) ** 2, (hi - 0.3) ** 2), rel=1e-9)
+
+
+def test_optimization_warm_start_across_levels_reaches_interior_max():
+    from uncertainty import TriangularFuzzy
+
+    inputs = {"x1": TriangularFuzzy(0.0, 1.5, 3.0), "x2": TriangularFuzzy(1.0, 1.5, 2.0)}
+    res = propagate(sine_product, inputs, FuzzyAlphaCut(levels=4, method="optimization"))
+    for a in res.levels:
+        # x1 cut [1.5 a, 3 - 1.5 a] contains pi/2 below alpha 1 (at alpha 1 it is {1.5});
+        # sin > 0 there, so the maximum takes x2 at its upper bound 2 - 0.5 a
+        lo1, hi1 = 1.5 * a, 3 - 1.5 * a
+        s_max = 1.0 if lo1 <= np.pi / 2 <= hi1 else max(np.sin(lo1), np.sin(hi1))
+        assert float(res.cut(a)["y"].hi) == pytest.approx(s_max * (2 - 0.5 * a), rel=1e-8)
+    assert all(r.success for r in res.results)
+
+
+def test_sensitivity_with_vector_outputs_picks_vertices_per_element():
+    def model(d):
+        return {"v": np.stack([d["a"] - d["b"], d["a"] * d["b"]], axis=1)}
+
+    r = propagate_interval(model, {"a": Interval(1.0, 2.0), "b": Interval(3.0, 5.0)},
+                           "sensitivity")
+    np.testing.assert_allclose(r["v"].lo, [1 - 5, 3])
+    np.testing.assert_allclose(r["v"].hi, [2 - 3, 10])
+    assert r.success and r.kind is BoundKind.EXACT_IF
+    np.testing.assert_allclose(r.argmin["v"][0], [1.0, 5.0])
+
+
+def test_truncation_can_lose_enclosure():
+    # Measured (docs/uncertainty.md, truncation table): for u1 of the naively eliminated
+    # springs, factor 1 cuts the result to [0.9126, 1.369], missing [0.9091, 0.9126) of the
+    # exact [1/1.1, 1/0.9]; factor 2 keeps the enclosure.
+    k = Interval(0.9, 1.1)
+    exact = Interval(1 / 1.1, 1 / 0.9)
+    t1 = propagate_interval(springs_gauss, {"k1": k, "k2": k}, "arithmetic", truncation=1.0)
+    t2 = propagate_interval(springs_gauss, {"k1": k, "k2": k}, "arithmetic", truncation=2.0)
+    assert not t1["u1"].contains(exact) and float(t1["u1"].lo) > float(exact.lo)
+    assert t2["u1"].contains(exact)
+    assert t1.kind is BoundKind.ESTIMATE
