@@ -15,12 +15,36 @@ from typing import Any
 
 from .exceptions import InputError
 
-__all__ = ["DEFAULT_CHUNK_SIZE", "chunk_slices", "resolve_executor", "run_tasks"]
+__all__ = [
+    "DEFAULT_CHUNK_SIZE",
+    "TASKS_PER_BATCH",
+    "chunk_slices",
+    "default_chunk_size",
+    "resolve_executor",
+    "run_tasks",
+]
 
-#: Samples (or model points) per chunk when the caller gives none. A fixed number, not one
-#: derived from the worker count, so that chunk boundaries, and with them the random streams
-#: of :mod:`uncertainty.montecarlo`, are the same on any executor.
+#: Points per chunk of a serial run when the caller gives none (a progress tick each).
 DEFAULT_CHUNK_SIZE = 10_000
+#: With an executor and no chunk size, a batch is split into about this many chunks: enough
+#: to keep a few dozen workers busy, few enough that per-task overhead stays small. It depends
+#: on the batch size only, never on the number of workers; the results do not depend on the
+#: chunking at all (the model is a pure function of its inputs and the samples are drawn
+#: before the split).
+TASKS_PER_BATCH = 32
+
+
+def default_chunk_size(k: int, executor: Any, chunk_size: int | None) -> int | None:
+    """Chunk size to use for ``k`` points: the caller's, or the defaults above.
+
+    Returns None for "one call with the whole batch" (serial, no chunk size given, and
+    ``k <= DEFAULT_CHUNK_SIZE``).
+    """
+    if chunk_size is not None:
+        return int(chunk_size)
+    if executor is None:
+        return None if k <= DEFAULT_CHUNK_SIZE else DEFAULT_CHUNK_SIZE
+    return max(1, -(-k // TASKS_PER_BATCH))
 
 
 def resolve_executor(executor: Any) -> concurrent.futures.Executor | None:

@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .exceptions import ModelOutputError
-from .executors import chunk_slices, run_tasks
+from .executors import chunk_slices, default_chunk_size, run_tasks
 
 __all__ = ["Evaluator", "Model", "check_outputs"]
 
@@ -85,8 +85,9 @@ class Evaluator:
     executor : Executor or None
         Where chunks run (see :mod:`uncertainty.executors`).
     chunk_size : int, optional
-        Points per chunk; with no executor the whole batch goes to the model at once unless a
-        chunk size is given.
+        Points per chunk. By default a serial run passes the whole batch to the model at once
+        (up to 10,000 points) and an executor gets about 32 chunks per batch; see
+        :func:`uncertainty.executors.default_chunk_size`.
     progress : bool or None
         Progress bar switch (see :func:`uncertainty.executors.run_tasks`).
 
@@ -122,10 +123,11 @@ class Evaluator:
             raise ValueError(f"point matrix has {X.shape[1]} columns for {len(self.names)} inputs")
         k = X.shape[0]
         model = self.model
-        if self.executor is None and self.chunk_size is None:
+        size = default_chunk_size(k, self.executor, self.chunk_size)
+        if size is None or (self.executor is None and size >= k):
             out = _call_model(model, self.names, self.constants, X)
         else:
-            slices = chunk_slices(k, self.chunk_size)
+            slices = chunk_slices(k, size)
             parts = run_tasks(
                 _call_model,
                 [(model, self.names, self.constants, X[s]) for s in slices],

@@ -122,7 +122,8 @@ class MonteCarlo:
     executor : Executor or Dask Client, optional
         Where chunks run.
     chunk_size : int, optional
-        Samples per chunk (default :data:`uncertainty.executors.DEFAULT_CHUNK_SIZE`).
+        Samples per chunk sent to the model (default: see
+        :func:`uncertainty.executors.default_chunk_size`); the results do not depend on it.
     progress : bool or None
         Progress bar: True, False, or None for "on a terminal".
 

@@ -11,10 +11,11 @@ inputs when they are Gaussian; close to it otherwise).
 
 Samplers: ``"random"`` (independent uniforms), ``"lhs"`` (scipy.stats.qmc.LatinHypercube) and
 ``"sobol"`` (scipy.stats.qmc.Sobol, scrambled). Seeds: ``SeedSequence(seed)`` spawns one child
-for the LHS/Sobol design and one parent whose children seed the chunks of the random sampler,
-so the samples depend on ``seed``, ``n`` and (random sampler only) ``chunk_size``, never on the
-executor or the number of workers. The samples are drawn in the calling process; the chunks
-that go to the executor carry input arrays and run only the model.
+for the LHS/Sobol design and one parent whose children seed consecutive blocks of
+:data:`STREAM_BLOCK` samples of the random sampler (block ``i`` always gets child ``i``), so the
+samples depend on ``seed`` and ``n`` only. They are drawn in the calling process; the chunks
+that go to the executor carry input arrays and run only the model, so the results depend
+neither on the executor, nor on the number of workers, nor on the chunk size.
 
 A fixed seed gives the same uniforms on every call: used inside an optimizer,
 that is the method of *common random numbers* (the objective becomes a smooth, deterministic
@@ -38,12 +39,13 @@ from numpy.typing import ArrayLike, NDArray
 from scipy import stats
 
 from .exceptions import InputError, UnknownNameError
-from .executors import chunk_slices, run_tasks
+from .executors import chunk_slices, default_chunk_size, run_tasks
 from .interval import Interval
 from .model import Model, _call_model
 
 __all__ = [
     "SAMPLERS",
+    "STREAM_BLOCK",
     "Estimate",
     "MonteCarloResult",
     "ProbabilityEstimate",
@@ -56,6 +58,8 @@ __all__ = [
 ]
 
 SAMPLERS = ("lhs", "random", "sobol")
+#: Samples per independent random stream of the "random" sampler (one spawned seed each).
+STREAM_BLOCK = 10_000
 
 #: Uniforms are kept inside [2**-54, 1 - 2**-53] so that ppf never returns an infinity.
 _U_MIN = 2.0**-54
@@ -77,14 +81,14 @@ def _seeds(seed: Any) -> tuple[np.random.SeedSequence, np.random.SeedSequence]:
 
 
 def draw_uniforms(
-    n: int, d: int, sampler: str = "random", seed: Any = None, chunk_size: int | None = None
+    n: int, d: int, sampler: str = "random", seed: Any = None
 ) -> NDArray[np.float64]:
     """Return the ``(n, d)`` uniforms that a Monte Carlo run with these settings uses."""
     if sampler not in SAMPLERS:
         raise UnknownNameError("sampler", sampler, SAMPLERS)
     design, chunks = _seeds(seed)
     if sampler == "random":
-        slices = chunk_slices(n, chunk_size)
+        slices = chunk_slices(n, STREAM_BLOCK)
         kids = chunks.spawn(len(slices))
         parts = [_random_chunk(k, s.stop - s.start, d) for k, s in zip(kids, slices, strict=True)]
         return np.concatenate(parts) if parts else np.zeros((0, d))
@@ -200,9 +204,10 @@ def run_montecarlo(
     # Samples are drawn and mapped to the inputs here, in the calling process (vectorized and
     # cheap); only the model runs in the chunks. Shipping frozen distributions to workers would
     # cost more than drawing them: unpickling one rebuilds its scipy generator.
-    U = draw_uniforms(n, len(names), sampler, seed, chunk_size)
+    U = draw_uniforms(n, len(names), sampler, seed)
     X = to_inputs(U, dists, chol)
-    slices = chunk_slices(n, chunk_size)
+    size = default_chunk_size(n, executor, chunk_size)
+    slices = chunk_slices(n, n if size is None else size)
     tasks = [(model, names, constants, X[s]) for s in slices]
     parts = run_tasks(_call_model, tasks, executor, progress=progress, desc="Monte Carlo")
     outputs = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}

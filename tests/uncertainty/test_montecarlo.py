@@ -98,13 +98,22 @@ def test_common_random_numbers_remove_noise_from_differences():
     assert abs(d_indep - 0.1) > 1e-4  # sampling noise of order sd/sqrt(n) = 0.02
 
 
-def test_samples_depend_on_seed_not_on_chunking_for_designs():
-    a = draw_uniforms(1000, 3, "lhs", seed=1, chunk_size=100)
-    b = draw_uniforms(1000, 3, "lhs", seed=1, chunk_size=1000)
-    np.testing.assert_array_equal(a, b)
-    r1 = propagate(linear, INPUTS, MonteCarlo(n=3000, sampler="sobol", seed=2, chunk_size=300))
-    r2 = propagate(linear, INPUTS, MonteCarlo(n=3000, sampler="sobol", seed=2))
+@pytest.mark.parametrize("sampler", ["random", "lhs", "sobol"])
+def test_samples_depend_on_seed_not_on_chunking(sampler):
+    r1 = propagate(linear, INPUTS, MonteCarlo(n=23_000, sampler=sampler, seed=2, chunk_size=300))
+    r2 = propagate(linear, INPUTS, MonteCarlo(n=23_000, sampler=sampler, seed=2))
     np.testing.assert_array_equal(r1.outputs["y"], r2.outputs["y"])
+    r3 = propagate(linear, INPUTS, MonteCarlo(n=23_000, sampler=sampler, seed=3))
+    assert not np.array_equal(r1.outputs["y"], r3.outputs["y"])
+    # the first n samples of a longer random run are those of a shorter one (streams per block)
+    if sampler == "random":
+        short = draw_uniforms(12_345, 2, "random", seed=5)
+        long = draw_uniforms(30_000, 2, "random", seed=5)
+        np.testing.assert_array_equal(long[:10_000], short[:10_000])
+
+
+def test_lhs_stratification():
+    a = draw_uniforms(1000, 3, "lhs", seed=1)
     # LHS strata: each of n equal bins of each margin holds exactly one point
     counts = np.array([np.bincount((a[:, j] * 1000).astype(int), minlength=1000) for j in range(3)])
     assert np.all(counts == 1)
