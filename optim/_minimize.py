@@ -112,8 +112,10 @@ def minimize(
     options : dict, optional
         Method options; unknown names raise ``ValueError`` listing the valid ones. For
         ``"sqp"``: ``maxiter`` (200), ``tol`` (1e-6, scaled KKT), ``ctol`` (1e-8, constraint
-        violation), ``qp_solver`` (``"osqp"``, ``"clarabel"``, any solver qpsolvers has
-        installed, or ``"cvxpy:NAME"`` with cvxpy installed), ``hessian`` (``"bfgs"`` or a
+        violation), ``ftol`` (1e-9: stationarity up to ``10 tol`` is accepted when the QP
+        predicts a relative change of the merit below ``ftol``), ``qp_solver``
+        (``"osqp"``, ``"clarabel"``, any solver qpsolvers has installed, or ``"cvxpy:NAME"``
+        with cvxpy installed), ``hessian`` (``"bfgs"`` or a
         callable ``hess(x)`` / ``hess(x, v)`` giving the Hessian of the objective / of the
         Lagrangian ``f - sum_k v_k . c_k``), ``finite_diff`` (``"forward"``/``"central"``),
         ``soc`` (True), ``maxls`` (30), ``elastic_penalty`` (100), ``max_elastic_penalty``

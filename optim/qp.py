@@ -306,11 +306,10 @@ def _solve_cvxpy(qp: QP, solver: str) -> QPResult:
     if prob.status != "optimal" or d.value is None:
         return QPResult(False, "failed", name, detail=str(prob.status))
     x = np.asarray(d.value, dtype=float)
+    # cvxpy's Lagrangian is f + y (A d - b) for equalities, so our lambda_E is -y; for
+    # A d >= b (taken as b - A d <= 0) the dual z >= 0 enters as -z (A d - b): lambda_I = z
     lam_eq = -np.asarray(eq.dual_value, float).ravel() if eq is not None else np.zeros(0)
     lam_in = np.asarray(ineq.dual_value, float).ravel() if ineq is not None else np.zeros(0)
-    # cvxpy's duals: Lagrangian f + y (A x - b) for equalities, so our lambda is -y; for
-    # inequalities written A x >= b the dual is non-negative and enters as -lambda (A x - b)
-    lam_eq = -lam_eq
     mu = np.zeros(qp.n)
     if lo is not None:
         mu[fin_lo] += np.asarray(lo.dual_value, float).ravel()

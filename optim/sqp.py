@@ -27,9 +27,10 @@ from .result import STATUS_MESSAGES, OptimResult
 
 Array = NDArray[np.float64]
 
-#: Armijo sufficient-decrease fraction of the merit line search (Nocedal & Wright, Eq. 18.28
-#: with eta = 1e-4, the usual choice).
-ARMIJO = 1e-4
+#: Armijo sufficient-decrease fraction of the merit line search (Nocedal & Wright, Eq. 18.28);
+#: 0.1 is the value of Kraft's SLSQP (Kraft 1988, DFVLR-FB 88-28), which on the
+#: Hock-Schittkowski set needed fewer evaluations than the textbook 1e-4.
+ARMIJO = 0.1
 #: Smallest step length before the line search gives up.
 MIN_STEP = 1e-10
 
@@ -41,6 +42,7 @@ class SQPOptions:
     maxiter: int = 200
     tol: float = 1e-6
     ctol: float = 1e-8
+    ftol: float = 1e-9
     qp_solver: str = "osqp"
     hessian: str | Callable[..., Any] = "bfgs"
     finite_diff: str = "forward"
@@ -54,7 +56,7 @@ class SQPOptions:
         """Raise ``ValueError`` on out-of-range values."""
         if int(self.maxiter) < 1:
             raise ValueError(f"maxiter must be >= 1, got {self.maxiter}")
-        for name in ("tol", "ctol", "elastic_penalty", "max_elastic_penalty"):
+        for name in ("tol", "ctol", "ftol", "elastic_penalty", "max_elastic_penalty"):
             if not float(getattr(self, name)) > 0.0:
                 raise ValueError(f"{name} must be > 0, got {getattr(self, name)}")
         if not (self.hessian == "bfgs" or callable(self.hessian)):
@@ -158,7 +160,8 @@ def minimize_sqp(nlp: NLP, opts: SQPOptions,
         if not res.ok:
             status = 4
             break
-        if viol <= opts.ctol and stat <= opts.tol and comp <= opts.tol:
+        if viol <= opts.ctol and comp <= opts.tol and _stationary(stat, f, g, d, ce, ci, lam_e,
+                                                                 lam_i, res.ok, opts):
             status = 0
             break
         if infeasible_point and viol > opts.ctol:
@@ -239,6 +242,27 @@ def minimize_sqp(nlp: NLP, opts: SQPOptions,
         kkt={"stationarity": stat, "complementarity": comp},
         method="sqp", qp_solver=opts.qp_solver, history=history,
     )
+
+
+#: How much looser than ``tol`` the stationarity may be when the QP also predicts that the
+#: objective cannot fall by more than ``ftol`` (relative) any more.
+STATIONARITY_SLACK = 10.0
+
+
+def _stationary(stat: float, f: float, g: Array, d: Array, ce: Array, ci: Array, lam_e: Array,
+                lam_i: Array, ok: bool, opts: SQPOptions) -> bool:
+    """Decide the first-order part of the termination test.
+
+    True when the scaled stationarity is below ``tol``, or below ``10 tol`` while the QP's
+    predicted change of the merit, ``|g.d| + sum |lambda_i c_i|`` (the measure Kraft's SLSQP
+    stops on), is below ``ftol * max(1, |f|)``.
+    """
+    if not ok:
+        return False
+    if stat <= opts.tol:
+        return True
+    pred = abs(float(g @ d)) + float(np.abs(lam_e) @ np.abs(ce) + np.abs(lam_i) @ np.abs(ci))
+    return stat <= STATIONARITY_SLACK * opts.tol and pred <= opts.ftol * max(1.0, abs(f))
 
 
 def _kkt(x: Array, g: Array, JE: Array, JI: Array, ci: Array, lam_e: Array, lam_i: Array,
