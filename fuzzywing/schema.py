@@ -252,10 +252,17 @@ register_model_schema(
                                 **_UNIT_FRACTION),
             "skin_region_fractions": _q(DIMENSIONLESS, '["0", "0.25", "0.5", "0.75", "1"]',
                                         positive=False, array=True, **_UNIT_FRACTION),
+            "thickness_ratio": _q(DIMENSIONLESS, "0.03", required=False, **_UNIT_FRACTION),
+            "engine_span_fraction": _q(DIMENSIONLESS, "0.3", required=False, positive=False,
+                                       **_UNIT_FRACTION),
+            "engine_chord_fraction": _q(DIMENSIONLESS, "0.8", required=False, positive=False,
+                                        **_UNIT_FRACTION),
         },
     },
     {
-        "refinement": OptionSpec(int, 1, description="mesh refinement level"),
+        "refinement": OptionSpec(int, 0, description="mesh refinement level of the FE wing"),
+        "fuel_distribution": OptionSpec(str, "area", ("area", "volume"),
+                                        "fuel mass uniform per planform area or per box volume"),
     },
 )
 

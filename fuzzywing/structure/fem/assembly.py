@@ -235,11 +235,14 @@ def assemble(mesh: Mesh, *, keep_full: bool = False) -> Assembly:
     m_groups.append(sp.diags(m_bar))
     volume.append(lc.sum() + (post_share * lp).sum())
 
-    # --- non-structural: fuel by tank volume (area x depth, lumped to the w of the triangle's
-    # nodes), engines at one point (consistent with the linear w over the triangle)
-    depth = 2.0 * mesh.z[tri].mean(axis=1)
-    vol = area * depth
-    m_fuel = _lumped_vec(mesh, tri.ravel(), np.repeat(vol / 3.0, 3) / vol.sum(), full=False)
+    # --- non-structural: fuel uniform per planform area or by tank volume (area x depth), lumped
+    # to the w of the triangle's nodes; engines at one point (consistent with the linear w over
+    # the triangle)
+    if mesh.layout.fuel_distribution == "volume":
+        share = area * 2.0 * mesh.z[tri].mean(axis=1)
+    else:
+        share = area
+    m_fuel = _lumped_vec(mesh, tri.ravel(), np.repeat(share / 3.0, 3) / share.sum(), full=False)
     lay = mesh.layout
     ye = lay.engine_span_fraction * lay.planform.semispan
     xe = lay.planform.x_le(ye) + lay.engine_chord_fraction * lay.planform.chord(ye)

@@ -26,6 +26,8 @@ __all__ = ["Layout", "Planform", "layout_from_problem"]
 #: polylines are rounded to 0.01 in, which alone gives ~1e-5; 0.5 % leaves room for a user's own
 #: rounding while still catching an area that belongs to a different planform.
 AREA_TOLERANCE = 5e-3
+#: How the fuel mass is spread over the wing box.
+FUEL_DISTRIBUTIONS = ("area", "volume")
 
 
 def _polyline(y: Any, x: Any, name: str) -> tuple[np.ndarray, np.ndarray]:
@@ -160,6 +162,12 @@ class Layout:
         Structural depth between the two covers divided by the local chord [-].
     engine_span_fraction, engine_chord_fraction : float
         Where the engine mass is attached (fractions of semispan and local chord).
+    thickness_ratio : float, optional
+        Maximum thickness / chord of the aerodynamic section (a parabolic arc) [-]; default
+        ``depth_ratio``.
+    fuel_distribution : str
+        ``"area"``: fuel mass uniform per unit planform area; ``"volume"``: in proportion to the
+        box's internal volume (area x depth).
 
     """
 
@@ -170,6 +178,8 @@ class Layout:
     depth_ratio: float
     engine_span_fraction: float = 0.3
     engine_chord_fraction: float = 0.8
+    thickness_ratio: float | None = None
+    fuel_distribution: str = "area"
 
     def __post_init__(self) -> None:
         for name in ("spar_fractions", "rib_fractions", "skin_region_fractions"):
@@ -183,6 +193,14 @@ class Layout:
             v = float(getattr(self, name))
             if not 0.0 <= v <= 1.0:
                 raise DomainError(f"{name}: {v:g} is not within [0, 1]", quantity=name)
+        tau = d if self.thickness_ratio is None else float(self.thickness_ratio)
+        if not np.isfinite(tau) or tau <= 0.0:
+            raise DomainError(f"thickness_ratio: the section thickness must be positive, found "
+                              f"{tau:g}", quantity="thickness_ratio")
+        object.__setattr__(self, "thickness_ratio", tau)
+        if self.fuel_distribution not in FUEL_DISTRIBUTIONS:
+            raise DomainError(f"fuel_distribution: unknown {self.fuel_distribution!r}; available: "
+                              f"{', '.join(FUEL_DISTRIBUTIONS)}", quantity="fuel_distribution")
 
     @property
     def n_regions(self) -> int:
@@ -194,7 +212,8 @@ class Layout:
         return self.depth_ratio * self.planform.chord(y)
 
 
-_SCALAR_KEYS = ("depth_ratio", "engine_span_fraction", "engine_chord_fraction", "planform_area")
+_SCALAR_KEYS = ("depth_ratio", "engine_span_fraction", "engine_chord_fraction", "planform_area",
+                "thickness_ratio")
 _GEOMETRY_KEYS = ("leading_edge_y", "leading_edge_x", "trailing_edge_y", "trailing_edge_x",
                   "spar_fractions", "rib_fractions", "skin_region_fractions", "depth_ratio")
 
@@ -213,7 +232,7 @@ def layout_from_problem(problem: Any, params: Mapping[str, Any] | None = None) -
     """
     values: dict[str, Any] = {}
     for key in (*_GEOMETRY_KEYS, "engine_span_fraction", "engine_chord_fraction",
-                "planform_area"):
+                "planform_area", "thickness_ratio"):
         dotted = f"geometry.{key}"
         if params is not None and dotted in params:
             values[key] = _unbatched(dotted, params[dotted], scalar=key in _SCALAR_KEYS)
@@ -223,8 +242,9 @@ def layout_from_problem(problem: Any, params: Mapping[str, Any] | None = None) -
     try:
         pf = Planform(values["leading_edge_y"], values["leading_edge_x"],
                       values["trailing_edge_y"], values["trailing_edge_x"])
-        extra = {k: values[k] for k in ("engine_span_fraction", "engine_chord_fraction")
-                 if k in values}
+        extra = {k: values[k] for k in ("engine_span_fraction", "engine_chord_fraction",
+                                        "thickness_ratio") if k in values}
+        extra["fuel_distribution"] = str(problem.options.get("fuel_distribution", "area"))
         layout = Layout(pf, values["spar_fractions"], values["rib_fractions"],
                         values["skin_region_fractions"], values["depth_ratio"], **extra)
     except DomainError as exc:

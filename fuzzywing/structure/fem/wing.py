@@ -7,13 +7,14 @@ level (:func:`cached_assembly`); a design only scales the unit matrices, so buil
 a few vector operations and one sparse LU factorization per sample.
 
 Non-structural masses (Table 3), per half wing: half the engines, at the documented engine point;
-half the fuel, spread over the box in proportion to its internal volume (area x depth); the
+half the fuel, uniform per unit planform area (option ``fuel_distribution``: or in proportion to
+the box's internal volume); the
 fuselage and payload act at the clamped root and so carry no inertia in the cantilever modes (they
 enter the lift that trim must produce). Stresses are the largest principal-stress magnitude over
 every triangle, web (the shear stress) and bar; the bottom half mirrors the top.
 
 The aerodynamic surface is the set of cover-triangle centroids (area weights = triangle areas);
-the section is a parabolic arc of thickness ratio ``depth_ratio``, half-thickness
+the section is a parabolic arc of thickness ratio ``thickness_ratio``, half-thickness
 ``g = 2 tau c xi (1 - xi)``, slope ``dg/dx = 2 tau (1 - 2 xi)``.
 """
 
@@ -47,14 +48,15 @@ def _layout_key(layout: Layout) -> tuple[Any, ...]:
     arrays = (pf.le_y, pf.le_x, pf.te_y, pf.te_x, layout.spar_fractions, layout.rib_fractions,
               layout.skin_region_fractions)
     return (tuple(tuple(float(v) for v in a) for a in arrays), layout.depth_ratio,
-            layout.engine_span_fraction, layout.engine_chord_fraction)
+            layout.engine_span_fraction, layout.engine_chord_fraction, layout.thickness_ratio,
+            layout.fuel_distribution)
 
 
 @lru_cache(maxsize=16)
 def _cached(key: tuple[Any, ...], level: int, subdivisions: tuple[int, int] | None) -> Assembly:
-    (ly, lx, ty, tx, spars, ribs, skins), depth, es, ec = key
+    (ly, lx, ty, tx, spars, ribs, skins), depth, es, ec, tau, fuel = key
     layout = Layout(Planform(np.array(ly), np.array(lx), np.array(ty), np.array(tx)),
-                    np.array(spars), np.array(ribs), np.array(skins), depth, es, ec)
+                    np.array(spars), np.array(ribs), np.array(skins), depth, es, ec, tau, fuel)
     return assemble(generate_mesh(layout, level, subdivisions=subdivisions))
 
 
@@ -171,7 +173,7 @@ class FEWing(StructuralModel):
 
         self.surface = AeroSurface(
             x=tile(A.centroid_x), y=tile(A.centroid_y), area=tile(A.tri_area),
-            thickness_slope=tile(2.0 * lay.depth_ratio * (1.0 - 2.0 * xi)), chord=tile(cy),
+            thickness_slope=tile(2.0 * lay.thickness_ratio * (1.0 - 2.0 * xi)), chord=tile(cy),
             pitch_axis_x=np.full(B, 0.5 * float(pf.chord(0.0))))
         # tip: the trailing-edge corner of the tip rib (aft and outboard: for this swept wing the
         # point of largest bending deflection)

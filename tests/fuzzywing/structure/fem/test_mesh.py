@@ -157,6 +157,7 @@ def test_problem_file_geometry_errors_name_the_key(example2, tmp_path):
     from importlib import resources
     text = (resources.files("fuzzywing") / "problems" / "example2.toml").read_text()
     bad = tmp_path / "bad.toml"
-    bad.write_text(text.replace('depth_ratio = "0.03"', 'depth_ratio = "-0.03"'))
+    assert 'depth_ratio = "0.0268"' in text
+    bad.write_text(text.replace('depth_ratio = "0.0268"', 'depth_ratio = "-0.03"'))
     with pytest.raises(ProblemFileError, match="depth_ratio"):
         fuzzywing.load_problem(bad)

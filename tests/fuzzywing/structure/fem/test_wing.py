@@ -1,0 +1,140 @@
+"""The FE wing through the structural-model interface: the identities the analyses rely on."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from fuzzywing.exceptions import DomainError
+from fuzzywing.structure import MODELS, build_model
+from fuzzywing.structure.fem import FEWing
+from fuzzywing.units import G0
+
+
+@pytest.fixture(scope="module")
+def wing(example2):
+    return build_model(example2, example2.design.x0[None], example2.nominal())
+
+
+def test_registered_under_fem(example2, wing):
+    assert isinstance(wing, FEWing)
+    assert MODELS["fem"].__module__ == "fuzzywing.structure.fem.wing"
+    assert wing.batch == 1 and wing.n_dof == wing.mesh.n_dof
+
+
+def test_virtual_work_of_point_loads(wing):
+    rng = np.random.default_rng(1)
+    u = rng.normal(size=(1, wing.n_dof, 3))
+    f = rng.normal(size=(1, wing.surface.n_points, 3))
+    w, _ = wing.point_displacement(u)
+    assert np.sum(f * w) == pytest.approx(np.sum(u * wing.point_loads(f)), rel=1e-12)
+
+
+def test_rigid_motions_at_the_aero_points(wing):
+    # points of triangles clear of the clamped root row (whose nodes do not move)
+    m = wing.mesh
+    free = np.all(m.y[m.triangles] > 0.0, axis=1)
+    w, wx = wing.point_displacement(wing.rigid_vector[None, :, None])
+    np.testing.assert_allclose(w[0, free], 1.0, rtol=1e-12)
+    np.testing.assert_allclose(wx[0, free], 0.0, atol=1e-12)
+    # pitch nose-up by theta about x0: w = -theta (x - x0) on every free w DOF
+    theta, x0 = 1e-3, 3.0
+    q = np.zeros(wing.n_dof)
+    for kind, xs in ((2, m.x), (3, m.x[m.top_of_mid])):
+        sel = m.dof_kind == kind
+        q[sel] = -theta * (xs[m.dof_node[sel]] - x0)
+    w, wx = wing.point_displacement(q[None, :, None])
+    np.testing.assert_allclose(w[0, free, 0], -theta * (wing.surface.x[0, free] - x0),
+                               atol=1e-14)
+    np.testing.assert_allclose(wx[0, free], -theta, rtol=1e-10)
+
+
+def test_surface_covers_the_planform(example2, wing):
+    s = wing.surface
+    assert s.planform_area[0] == pytest.approx(example2.value("geometry.planform_area"), rel=1e-4)
+    # parabolic-arc section: slope +2 tau at the leading edge, -2 tau at the trailing edge
+    tau = example2.value("geometry.thickness_ratio")
+    assert np.all(np.abs(s.thickness_slope) < 2 * tau)
+    assert s.thickness_slope.max() > 1.5 * tau and s.thickness_slope.min() < -1.5 * tau
+
+
+def test_inertia_loads_and_masses(example2, wing):
+    F = wing.inertia_loads(np.array([G0]))
+    moving = -(F[0] @ wing.rigid_vector) / G0
+    total = wing.structural_mass[0] + wing.attached_mass[0]
+    # Table 3: half the engines and fuel on each wing
+    assert wing.attached_mass[0] * G0 == pytest.approx(
+        0.5 * (example2.value("masses.engines") + example2.value("masses.fuel")))
+    # the mass lumped on the clamped root nodes does not move
+    assert 0.9 * total < moving < total
+
+
+def test_static_solve_and_stress(wing):
+    rng = np.random.default_rng(2)
+    F = rng.normal(size=(1, wing.n_dof, 2))
+    u = wing.static_solve(F)
+    K = wing.stiffness_sparse()
+    np.testing.assert_allclose(K @ u[0], F[0], atol=1e-9 * np.abs(F).max())
+    s = wing.stress(u)
+    np.testing.assert_allclose(wing.stress(3.0 * u), 3.0 * s, rtol=1e-12)
+    np.testing.assert_allclose(wing.stress(np.zeros_like(u)), 0.0)
+    assert np.all(s > 0)
+
+
+def test_tip_and_station_selectors(wing):
+    q = wing.rigid_vector[None, :, None]
+    assert (wing.tip_vector @ q[0])[0, 0] == pytest.approx(1.0)
+    assert (wing.station_vector(3.0) @ q[0])[0, 0] == pytest.approx(1.0)
+    with pytest.raises(DomainError, match="span station"):
+        wing.station_vector(-1.0)
+    with pytest.raises(DomainError, match="outside the planform"):
+        wing.point_vector(-5.0, 1.0)
+
+
+def test_batch_equals_single_samples(example2):
+    x0 = example2.design.x0
+    x = np.stack([x0, x0 * np.array([1.2, 1.0, 0.9, 1.0, 1.1, 0.8])])
+    p = example2.nominal()
+    E = np.array([p["material.youngs_modulus"], 1.05 * p["material.youngs_modulus"]])
+    both = build_model(example2, x, {**p, "material.youngs_modulus": E})
+    om = both.modes(3).omega
+    for b in range(2):
+        one = build_model(example2, x[b:b + 1], {**p, "material.youngs_modulus": E[b:b + 1]})
+        np.testing.assert_allclose(one.modes(3).omega[0], om[b], rtol=1e-10)
+    # stiffer skins and E raise the frequencies; the structural mass is linear in x
+    assert both.structural_mass[1] != both.structural_mass[0]
+
+
+def test_frequency_scales_with_sqrt_of_youngs_modulus_without_attached_mass(example2):
+    p = {**example2.nominal(), "masses.engines": 0.0, "masses.fuel": 0.0}
+    a = build_model(example2, example2.design.x0[None], p).modes(2).omega
+    p["material.youngs_modulus"] = 4.0 * p["material.youngs_modulus"]
+    p["material.shear_modulus"] = 4.0 * example2.value("material.youngs_modulus") / 2.666
+    b = build_model(example2, example2.design.x0[None], p).modes(2).omega
+    np.testing.assert_allclose(b, 2.0 * a, rtol=1e-9)
+
+
+@pytest.mark.parametrize("j", [2, 4, 5])
+def test_zero_or_negative_thickness_is_named(example2, j):
+    x = example2.design.x0.copy()
+    x[j] = 0.0 if j != 4 else -1e-3
+    with pytest.raises(DomainError, match=example2.design.names[j]) as exc:
+        build_model(example2, x[None], example2.nominal())
+    assert exc.value.quantity == example2.design.names[j]
+
+
+def test_geometry_cannot_vary_within_a_batch(example2):
+    p = {**example2.nominal(), "geometry.depth_ratio": np.array([0.02, 0.03])}
+    with pytest.raises(DomainError, match="same for every sample"):
+        build_model(example2, np.stack([example2.design.x0] * 2), p)
+
+
+def test_volume_fuel_distribution_option(example2):
+    pv = dataclasses.replace(example2, options={**example2.options, "fuel_distribution": "volume"})
+    a = build_model(example2, example2.design.x0[None], example2.nominal())
+    b = build_model(pv, example2.design.x0[None], example2.nominal())
+    # the same fuel mass, moved inboard (where the box is deep): the frequencies rise
+    assert b.attached_mass[0] == pytest.approx(a.attached_mass[0])
+    assert b.modes(1).omega[0, 0] > a.modes(1).omega[0, 0]
