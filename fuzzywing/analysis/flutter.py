@@ -30,6 +30,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 import scipy.optimize
@@ -75,6 +76,36 @@ class AeroelasticSystem:
     a: np.ndarray
     damping_ratio: np.ndarray
 
+    def __post_init__(self) -> None:
+        # the time-scaled state and stiffness matrices as polynomials in M, for fast sweeps:
+        # A(M) / s = sum_j M^j A_j with s = omega_1 (well-scaled Hurwitz coefficients)
+        b, n = self.omega.shape
+        terms = self.piston.stiffness_terms.shape[1]
+        s = self.omega[:, 0]
+        idx = np.arange(n)
+        kp = np.zeros((terms + 1, b, n, n))
+        dp = np.zeros((terms + 1, b, n, n))
+        kp[0][:, idx, idx] = (self.omega / s[:, None]) ** 2
+        dp[0][:, idx, idx] = 2.0 * self.damping_ratio[:, None] * self.omega / s[:, None]
+        c_k = (2.0 * self.rho * self.a**2 / s**2)[:, None, None]
+        c_d = (2.0 * self.rho * self.a / s)[:, None, None]
+        for k in range(terms):
+            kp[k + 1] = c_k * self.piston.stiffness_terms[:, k]
+            dp[k] += c_d * self.piston.damping_terms[:, k]
+        sp = np.zeros((terms + 1, b, 2 * n, 2 * n))
+        sp[0][:, :n, n:] = np.eye(n)
+        sp[:, :, n:, :n] = -kp
+        sp[:, :, n:, n:] = -dp
+        object.__setattr__(self, "_stiff_poly", kp)
+        object.__setattr__(self, "_state_poly", sp)
+
+    def _scaled(self, poly: np.ndarray, mach: np.ndarray | float) -> np.ndarray:
+        m = np.asarray(mach, float)
+        powers = np.arange(poly.shape[0])
+        if m.ndim == 0:
+            return np.tensordot(m**powers, poly, axes=1)
+        return np.einsum("jb,jbxy->bxy", m[None, :] ** powers[:, None], poly)
+
     @classmethod
     def from_model(cls, model: StructuralModel, modal: ModalResult, rho: np.ndarray,
                    a: np.ndarray, *, order: int = 2, gamma: np.ndarray | float = 1.4,
@@ -103,8 +134,14 @@ class AeroelasticSystem:
     def take(self, index: np.ndarray) -> AeroelasticSystem:
         """Return the sub-batch ``index``."""
         p = PistonMatrices(self.piston.stiffness_terms[index], self.piston.damping_terms[index])
-        return AeroelasticSystem(self.omega[index], p, self.rho[index], self.a[index],
-                                 self.damping_ratio[index])
+        out = object.__new__(AeroelasticSystem)
+        for name, value in (("omega", self.omega[index]), ("piston", p),
+                            ("rho", self.rho[index]), ("a", self.a[index]),
+                            ("damping_ratio", self.damping_ratio[index]),
+                            ("_stiff_poly", self._stiff_poly[:, index]),  # type: ignore[attr-defined]
+                            ("_state_poly", self._state_poly[:, index])):  # type: ignore[attr-defined]
+            object.__setattr__(out, name, value)
+        return out
 
     def stiffness(self, mach: np.ndarray | float) -> np.ndarray:
         """``K_s + K_a(M)``, shape (B, n, n) [1/s^2]."""
@@ -199,33 +236,53 @@ def _charpoly(a: np.ndarray) -> np.ndarray:
     return coeffs
 
 
+def _routh_stable(coeffs: np.ndarray) -> np.ndarray:
+    """Whether every root of the polynomials (B, N+1) lies in the open left half plane.
+
+    Routh's test: the first column of the Routh array is positive (a zero there, the singular
+    case, counts as not stable).
+    """
+    b, n1 = coeffs.shape
+    row0 = coeffs[:, 0::2].copy()
+    row1 = np.zeros_like(row0)
+    row1[:, :coeffs[:, 1::2].shape[1]] = coeffs[:, 1::2]
+    ok = (row0[:, 0] > 0) & (row1[:, 0] > 0) if n1 > 1 else row0[:, 0] > 0
+    for _ in range(n1 - 2):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            factor = row0[:, :1] / row1[:, :1]
+        nxt = np.zeros_like(row0)
+        nxt[:, :-1] = row0[:, 1:] - factor * row1[:, 1:]
+        row0, row1 = row1, nxt
+        ok &= row1[:, 0] > 0
+    return ok
+
+
+@lru_cache(maxsize=8)
+def _hurwitz_index(n: int) -> np.ndarray:
+    """Index into ``[a_0 .. a_n, 0]`` of the entries of the leading (n-1) Hurwitz matrix."""
+    i, j = np.indices((n - 1, n - 1))
+    k = 2 * j - i + 1  # H_ij = a_(2j - i + 1), zero outside 0..n (0-based i, j)
+    return np.where((k >= 0) & (k <= n), k, n + 1)
+
+
 def _hurwitz_last(coeffs: np.ndarray) -> np.ndarray:
     """Return the Hurwitz determinant ``Delta_{N-1}`` of polynomials with coefficients (B, N+1)."""
     b, n1 = coeffs.shape
-    n = n1 - 1
-    h = np.zeros((b, n - 1, n - 1))
-    for i in range(n - 1):
-        for j in range(n - 1):
-            k = 2 * j - i + 1
-            if 0 <= k <= n:
-                h[:, i, j] = coeffs[:, k]
-    return np.linalg.det(h)
+    padded = np.concatenate([coeffs, np.zeros((b, 1))], axis=1)
+    return np.linalg.det(padded[:, _hurwitz_index(n1 - 1)])
 
 
 def _margins(system: AeroelasticSystem, mach: np.ndarray | float, method: str
              ) -> tuple[np.ndarray, np.ndarray]:
     """Flutter and divergence margins (B,): both > 0 while stable (near the start path)."""
-    scale = system.omega[:, 0]
-    k = system.stiffness(mach) / (scale**2)[:, None, None]
-    div = np.linalg.det(k)
+    a = system._scaled(system._state_poly, mach)  # type: ignore[attr-defined]
+    div = np.linalg.det(system._scaled(system._stiff_poly, mach))  # type: ignore[attr-defined]
     if method == "hurwitz":
-        a = system.state_matrix(mach, scale)
         return _hurwitz_last(_charpoly(a)), div
     if method == "eig":
-        lam = np.linalg.eigvals(system.state_matrix(mach, scale))
-        return -lam.real.max(axis=1), div
+        return -np.linalg.eigvals(a).real.max(axis=1), div
     raise DomainError(f"unknown flutter method {method!r}; available: eig, hurwitz",
-                      quantity="method")
+                      quantity="flutter_method")
 
 
 def _illinois(func: Callable[[np.ndarray, np.ndarray], np.ndarray], lo: np.ndarray,
@@ -347,7 +404,8 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
     grid_points : int
         Points of the uniform bracketing grid (including both ends).
     method : {"hurwitz", "eig"}
-        Stability function (module docstring).
+        Stability function (module docstring); the Hurwitz determinant is cheaper per system
+        and nearly linear in ``M`` near the root (4 Illinois steps against about 8).
     xtol : float
         Relative tolerance of the root.
     maxiter : int
@@ -361,8 +419,14 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
         raise DomainError("flutter grid needs at least 2 points", quantity="flutter_grid_points")
     b, n = system.batch, system.n_modes
     grid = np.linspace(mach_min, mach_max, int(grid_points))
-    start = np.linalg.eigvals(system.state_matrix(mach_min)).real.max(axis=1)
-    unstable0 = start >= 0
+    if method not in ("hurwitz", "eig"):
+        raise DomainError(f"unknown flutter method {method!r}; available: eig, hurwitz",
+                          quantity="flutter_method")
+    a0 = system.state_matrix(mach_min, system.omega[:, 0])
+    if b <= 8:  # a few systems: eigenvalues are cheaper than the Routh array
+        unstable0 = np.linalg.eigvals(a0).real.max(axis=1) >= 0
+    else:
+        unstable0 = ~_routh_stable(_charpoly(a0))
     lo, hi, flo, fhi, kind, nfev = _first_crossing(system, grid, method, "both")
     mach = np.full(b, float(mach_max))
     found = kind > NONE
@@ -393,6 +457,9 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
         crit = lam.real.argmax(axis=1)
         lc = np.take_along_axis(lam, crit[:, None], axis=1)[:, 0]
         vc = np.take_along_axis(vec, crit[:, None, None], axis=2)[:, :n, 0]
+        # a real critical root is divergence (the eigenvalue margin cannot tell them apart)
+        real_root = np.abs(lc.imag) <= 1e-6 * sub.omega[:, 0]
+        kind[idx] = np.where(real_root, DIVERGENCE, kind[idx])
         freq[idx] = np.where(kind[idx] == DIVERGENCE, 0.0, np.abs(lc.imag))
         amp = np.abs(vc)
         amp /= amp.max(axis=1, keepdims=True)

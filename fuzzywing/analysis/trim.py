@@ -26,6 +26,7 @@ import numpy as np
 from fuzzywing.aero.piston import steady_force_coefficients
 from fuzzywing.analysis.registry import AnalysisContext, register_analysis
 from fuzzywing.atmosphere import air_data
+from fuzzywing.exceptions import UnknownNameError
 from fuzzywing.structure.base import StructuralModel
 from fuzzywing.units import G0
 
@@ -36,6 +37,9 @@ LBF = 4.4482216152605
 SLUG = LBF / 0.3048  # 1 slug = 1 lbf s^2/ft = 14.593902937... kg
 
 _ADDITIONAL = ("masses.fuselage", "masses.engines", "masses.fuel")
+
+#: Largest ``B * n_dof**2`` for which :func:`trim` assembles and solves ``K + A_s`` directly.
+DIRECT_LIMIT = 500_000
 
 
 @dataclass(frozen=True)
@@ -84,8 +88,6 @@ def additional_mass(params: Mapping[str, np.ndarray], reading: str = "slug") -> 
         return np.asarray(total) / LBF * SLUG
     if reading == "weight":
         return np.asarray(total) / G0
-    from fuzzywing.exceptions import UnknownNameError
-
     raise UnknownNameError("additional-mass reading", reading, ["slug", "weight"])
 
 
@@ -119,7 +121,7 @@ def required_lift(model: StructuralModel, params: Mapping[str, np.ndarray],
 def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarray,
          mach: np.ndarray, *, order: int = 2, gamma: np.ndarray | float = 1.4,
          inertia_accel: np.ndarray | None = None, rigid: bool = False, rtol: float = 1e-10,
-         maxiter: int = 200) -> TrimResult:
+         maxiter: int = 200, method: str = "auto") -> TrimResult:
     """Trim the half wing to ``lift`` (B,) [N] at air data ``rho``, ``a``, ``mach`` (B,).
 
     Parameters
@@ -142,6 +144,11 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
         Relative tolerance of the fixed-point iteration.
     maxiter : int
         Iteration limit.
+    method : {"auto", "direct", "iterate"}
+        ``"direct"`` assembles ``K + A_s`` (``n_dof`` columns through the point maps) and solves
+        it; ``"iterate"`` runs the fixed-point iteration of the module docstring; ``"auto"``
+        takes the direct solve while ``B n_dof^2 <= DIRECT_LIMIT``. The direct solve flags a
+        state beyond divergence by ``det(K + A_s) <= 0`` (the first divergence flips its sign).
 
     """
     b = model.batch
@@ -157,18 +164,43 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
     if inertia_accel is not None:
         rhs.append(model.inertia_loads(inertia_accel)[:, :, None])
     load = np.concatenate(rhs, axis=2)  # (B, n_dof, 1 or 2)
-    u = model.static_solve(load)
+    n = model.n_dof
+    if method == "auto":
+        method = "direct" if b * n * n <= DIRECT_LIMIT else "iterate"
+    if method not in ("direct", "iterate"):
+        raise UnknownNameError("trim method", method, ["auto", "direct", "iterate"])
     converged = np.ones(b, bool)
     nit = 0
-    if not rigid:
+    if rigid:
+        u = model.static_solve(load)
+    elif method == "direct":
+        _, wx_unit = model.point_displacement(np.broadcast_to(np.eye(n), (b, n, n)))
+        kmat = model.stiffness_matrix() - model.point_loads(aero(wx_unit))
+        sign, _ = np.linalg.slogdet(kmat)
+        converged = sign > 0
+        u = np.linalg.solve(kmat, load)
+    else:
+        u = model.static_solve(load)
         converged[:] = False
+        prev = None
         for nit in range(1, maxiter + 1):  # noqa: B007 - nit is reported
             _, wx = model.point_displacement(u)
             u_new = model.static_solve(load + model.point_loads(aero(wx)))
-            change = np.abs(u_new - u).max(axis=(1, 2))
+            step = u_new - u
+            change = np.abs(step).max(axis=(1, 2))
             scale = np.abs(u_new).max(axis=(1, 2))
             u = u_new
-            converged = change <= rtol * scale
+            # linear convergence at rate r (about q/q_D): the remaining error is r/(1-r) times
+            # the last step; estimated from two steps, it also extrapolates (Aitken)
+            if prev is None:
+                converged = change <= rtol * scale
+            else:
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    r = np.where(prev > 0, change / prev, 1.0)
+                tail = np.where(r < 0.5, r / (1.0 - r), np.inf)
+                converged = change * tail <= rtol * scale
+                u = u + np.where(converged & np.isfinite(tail), tail, 0.0)[:, None, None] * step
+            prev = change
             if np.all(converged | ~np.isfinite(scale)):
                 break
     _, wx = model.point_displacement(u)

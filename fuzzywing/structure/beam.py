@@ -103,8 +103,10 @@ def _unit_beam(n_el: int, n_gauss: int) -> dict[str, np.ndarray]:
 def _apply(matrix: np.ndarray, u: np.ndarray) -> np.ndarray:
     """``matrix @ u[b]`` for every sample ``b`` of ``u`` (B, m, k) as one matrix product."""
     b, m, k = u.shape
-    flat = np.moveaxis(u, 1, 0).reshape(m, b * k)
-    return np.moveaxis((matrix @ flat).reshape(matrix.shape[0], b, k), 0, 1)
+    if b == 1:
+        return (matrix @ u[0])[None]
+    flat = u.transpose(1, 0, 2).reshape(m, b * k)
+    return (matrix @ flat).reshape(matrix.shape[0], b, k).transpose(1, 0, 2)
 
 
 def _hermite(xi: np.ndarray, h: float) -> np.ndarray:

@@ -227,3 +227,33 @@ def test_divergence_reported_when_first(beam_system):
     assert res.found[0] and res.kind[0] == DIVERGENCE and res.frequency[0] == 0.0
     assert res.mach[0] == pytest.approx(divergence_mach(system_of(ts), mach_max=40.0)[0],
                                         rel=1e-7)
+
+
+def test_routh_test_agrees_with_eigenvalues():
+    from fuzzywing.analysis.flutter import _charpoly, _routh_stable
+
+    rng = np.random.default_rng(11)
+    a = rng.normal(size=(2000, 8, 8)) - 2.5 * np.eye(8)
+    stable = np.linalg.eigvals(a).real.max(axis=1) < 0
+    assert 0.2 < stable.mean() < 0.8  # both outcomes are exercised
+    np.testing.assert_array_equal(_routh_stable(_charpoly(a)), stable)
+
+
+def test_batched_search_equals_single(beam_system):
+    # the large-batch code paths (Routh start, blocked grid, Illinois on subsets) agree with
+    # one-at-a-time searches
+    system, _ = beam_system()
+    rng = np.random.default_rng(5)
+    big = system.take(np.zeros(40, int))
+    scale = 1 + 0.05 * rng.standard_normal(40)
+    from fuzzywing.aero.piston import PistonMatrices
+
+    varied = AeroelasticSystem(big.omega * scale[:, None],
+                               PistonMatrices(big.piston.stiffness_terms,
+                                              big.piston.damping_terms),
+                               big.rho * scale, big.a, big.damping_ratio)
+    res = find_flutter(varied)
+    for i in (0, 17, 39):
+        one = find_flutter(varied.take(np.array([i])))
+        assert res.mach[i] == pytest.approx(one.mach[0], rel=1e-8)
+        assert res.frequency[i] == pytest.approx(one.frequency[0], rel=1e-6)

@@ -73,8 +73,14 @@ def test_rigid_trim_closed_form(setup):
 def test_elastic_trim_equals_direct_solve(setup):
     problem, params, model, air = setup
     lift = required_lift(model, params, problem.options)
-    res = trim(model, lift, air.density, air.speed_of_sound, air.mach, order=2)
+    res = trim(model, lift, air.density, air.speed_of_sound, air.mach, order=2,
+               method="iterate")
     assert res.converged[0] and res.nit < 20
+    direct = trim(model, lift, air.density, air.speed_of_sound, air.mach, order=2,
+                  method="direct")
+    assert direct.converged[0]
+    assert direct.root_aoa[0] == pytest.approx(res.root_aoa[0], rel=1e-9)
+    np.testing.assert_allclose(direct.u, res.u, rtol=1e-8, atol=1e-13)
     # the coupled system assembled densely: (K + A_s) u = alpha F_a, lift(u, alpha) = L
     n = model.n_dof
     eye = np.eye(n)[None]
@@ -114,9 +120,16 @@ def test_inertia_relief_lowers_stress(setup):
 def test_trim_beyond_divergence_is_flagged(setup):
     problem, params, model, air = setup
     # far above the divergence Mach number (about 12 at this altitude) the iteration diverges
-    res = trim(model, np.array([1e5]), air.density, air.speed_of_sound, np.array([25.0]),
-               maxiter=30)
-    assert not res.converged[0] and np.isnan(res.root_aoa[0])
+    for method in ("iterate", "direct"):
+        res = trim(model, np.array([1e5]), air.density, air.speed_of_sound, np.array([25.0]),
+                   maxiter=30, method=method)
+        assert not res.converged[0] and np.isnan(res.root_aoa[0])
+    # just below divergence both still trim
+    ok = trim(model, np.array([1e5]), air.density, air.speed_of_sound, np.array([11.0]),
+              method="direct")
+    assert ok.converged[0]
+    with pytest.raises(UnknownNameError):
+        trim(model, np.array([1e5]), air.density, air.speed_of_sound, air.mach, method="lu")
 
 
 def test_table2_steady_state_readings(setup):
