@@ -231,6 +231,14 @@ register_model_schema(
         "load_factor_includes_1g": OptionSpec(bool, True,
                                               description="n = 1 + pull-up (else n = pull-up)"),
         "beam_elements": OptionSpec(int, 20, description="beam finite elements along the span"),
+        "trim_inertia_relief": OptionSpec(bool, False,
+                                          description="include the wing's inertia relief in trim"),
+        "flutter_mach_min": OptionSpec((int, float), 1.0,
+                                       description="lowest Mach number of the flutter search"),
+        "flutter_grid_points": OptionSpec(int, 30,
+                                          description="points of the flutter bracketing grid"),
+        "flutter_method": OptionSpec(str, "hurwitz", ("hurwitz", "eig"),
+                                     "stability function of the flutter search"),
     },
 )
 

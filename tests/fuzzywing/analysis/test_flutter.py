@@ -257,3 +257,40 @@ def test_batched_search_equals_single(beam_system):
         one = find_flutter(varied.take(np.array([i])))
         assert res.mach[i] == pytest.approx(one.mach[0], rel=1e-8)
         assert res.frequency[i] == pytest.approx(one.frequency[0], rel=1e-6)
+
+
+def test_beam_divergence_against_continuous_closed_form():
+    # uniform cantilever in strip theory: q_D = (pi/2)^2 GJ / (e c C_La L^2) (Bisplinghoff,
+    # Ashley & Halfman, Aeroelasticity, Sec. 8-2); second-order piston theory gives
+    # e c C_La = (gamma+1) tau c^2 / 2, independent of M
+    from fuzzywing.structure.beam import BeamWing
+
+    problem = fw.load_problem("example1")
+    nominal = problem.nominal()
+    air = air_data({k: np.atleast_1d(float(v)) for k, v in nominal.items()
+                    if not isinstance(v, np.ndarray)})
+    errors = []
+    for n_el in (10, 20, 40):
+        m = BeamWing(18.75 * 0.3048, 1.6 * 0.3048, nominal["geometry.semispan"],
+                     nominal["material.youngs_modulus"], nominal["material.shear_modulus"],
+                     nominal["material.density"], nominal["geometry.solidity"],
+                     n_elements=n_el)
+        tau = m.thickness[0] / m.chord[0]
+        q_d = (np.pi / 2) ** 2 * m.torsion_stiffness[0] / (
+            (GAMMA + 1) * tau * m.chord[0] ** 2 / 2 * m.semispan[0] ** 2)
+        exact = np.sqrt(2 * q_d / (air.density[0] * air.speed_of_sound[0] ** 2))
+        system = AeroelasticSystem.from_model(m, m.modes(4), air.density, air.speed_of_sound,
+                                              order=2, gamma=GAMMA)
+        errors.append(divergence_mach(system)[0] / exact - 1)
+    assert abs(errors[1]) < 1e-3
+    rates = np.log2(np.abs(errors[:-1]) / np.abs(errors[1:]))
+    np.testing.assert_allclose(rates, 2.0, atol=0.1)  # linear torsion elements: h^2
+
+
+def test_flutter_mach_converges_as_h2_in_beam_elements():
+    problem = fw.load_problem("example1")
+    machs = [fw.analyze(problem, analyses=("flutter",), options={"beam_elements": n})
+             ["flutter_mach"][0] for n in (10, 20, 40)]
+    d = np.abs(np.diff(machs))
+    assert d[0] / d[1] == pytest.approx(4.0, rel=0.05)
+    assert d[1] < 1e-3 * machs[-1]
