@@ -54,14 +54,14 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-import scipy.linalg
-import scipy.signal
 
 from fuzzywing.analysis._dynamics import (
     StressRecovery,
     batch_param,
     batch_size,
+    expm_small,
     half_airplane_mass,
+    linear_recursion,
     modal_basis,
     modal_data,
     stress_history,
@@ -223,6 +223,8 @@ class GustModel:
         Number of generalized coordinates.
     rigid_body : bool
         Whether the first coordinate is the rigid plunge.
+    omega : ndarray (B, n)
+        Structural natural frequencies of the modes [rad/s].
 
     """
 
@@ -232,6 +234,7 @@ class GustModel:
     delay: np.ndarray
     n_x: int
     rigid_body: bool
+    omega: np.ndarray
 
 
 def _leading_edge_delay(x: np.ndarray, y: np.ndarray, speed: np.ndarray) -> np.ndarray:
@@ -376,7 +379,7 @@ def gust_model(
         a[:, blk, blk] = -(bj * rate)[:, None, None] * eye
         col += nx
     return GustModel(a=a, b=bmat, gust_weights=gust_w, delay=_leading_edge_delay(x, y, v),
-                     n_x=nx, rigid_body=rigid)
+                     n_x=nx, rigid_body=rigid, omega=om)
 
 
 @dataclass(frozen=True)
@@ -417,7 +420,7 @@ def one_minus_cosine_gust(s: np.ndarray, u_max: np.ndarray | float, length: np.n
 def discrete_gust_response(model: GustModel, *, speed: float | np.ndarray,
                            u_max: float | np.ndarray, gust_length: float | np.ndarray,
                            stress: StressRecovery | None = None, duration: float | None = None,
-                           n_out: int = 801) -> GustResult:
+                           n_out: int | None = None) -> GustResult:
     """Response to a discrete 1-cosine gust, exact for the sampled (piecewise-linear) input.
 
     Parameters
@@ -433,23 +436,26 @@ def discrete_gust_response(model: GustModel, *, speed: float | np.ndarray,
     stress : StressRecovery, optional
         Stress recovery of the modal coordinates.
     duration : float, optional
-        Simulated time [s]; default: the gust crossing the wing plus two periods of the slowest
-        elastic mode.
-    n_out : int
-        Output samples (also the hold steps of the input).
+        Simulated time [s]; default: the gust crossing the wing plus three periods of the
+        first mode.
+    n_out : int, optional
+        Output samples (also the hold steps of the input); default: a step of 1/60 of the
+        highest mode's period and 1/200 of the gust's passage, whichever is shorter.
 
     """
     b = model.a.shape[0]
     v = batch_param("speed", speed, b, positive=True)
     um = batch_param("u_max", u_max, b)
     lg = batch_param("gust_length", gust_length, b, positive=True)
+    crossing = float(np.max(lg / v + model.delay.max(axis=1)))
     if duration is None:
-        lam = np.linalg.eigvals(model.a)
-        slow = np.abs(lam[np.abs(lam) > 1e-9]).min() if np.any(np.abs(lam) > 1e-9) else 1.0
-        duration = float(np.max((lg / v) + model.delay.max(axis=1))
-                         + 2.0 * 2.0 * np.pi / max(float(slow), 1e-3))
-        duration = min(duration, float(np.max(lg / v + model.delay.max(axis=1))) + 10.0)
+        # the gust crossing the wing, then three periods of the first mode (the plunge and lag
+        # states relax without oscillating)
+        duration = crossing + 3.0 * 2.0 * np.pi / float(model.omega.min())
     dur = batch_param("duration", duration, 1, positive=True)[0]
+    if n_out is None:
+        step = min(2.0 * np.pi / float(model.omega.max()) / 60.0, float(np.min(lg / v)) / 200.0)
+        n_out = int(np.ceil(dur / step)) + 1
     if n_out < 3:
         raise DomainError("n_out must be at least 3", quantity="n_out")
     t = np.linspace(0.0, dur, n_out)
@@ -457,8 +463,9 @@ def discrete_gust_response(model: GustModel, *, speed: float | np.ndarray,
     nx = model.n_x
     x_out = np.zeros((b, nx, n_out))
     for s in range(b):
-        wg = one_minus_cosine_gust(v[s] * (t[None, :] - model.delay[s][:, None]), um[s], lg[s])
-        f = model.gust_weights[s] @ wg  # (nx, k)
+        delays, weights = _delay_groups(model, s)
+        wg = one_minus_cosine_gust(v[s] * (t[None, :] - delays[:, None]), um[s], lg[s])
+        f = weights @ wg  # (nx, k)
         states = _foh_response(model.a[s], model.b[s], f, dt)
         x_out[s] = states[:nx]
     rigid = model.rigid_body
@@ -468,6 +475,14 @@ def discrete_gust_response(model: GustModel, *, speed: float | np.ndarray,
     return GustResult(t=np.broadcast_to(t, (b, n_out)).copy(), gust_velocity=wg0,
                       plunge=x_out[:, 0, :] if rigid else np.zeros((b, n_out)), modal=q,
                       stress=sig, max_stress=sig.max(axis=1))
+
+
+def _delay_groups(model: GustModel, s: int) -> tuple[np.ndarray, np.ndarray]:
+    """Distinct gust delays of sample ``s`` and the summed gust weights of each (nx, G)."""
+    delays, inverse = np.unique(model.delay[s], return_inverse=True)
+    weights = np.zeros((model.n_x, delays.size))
+    np.add.at(weights.T, inverse, model.gust_weights[s].T)
+    return delays, weights
 
 
 def _foh_response(a: np.ndarray, bmat: np.ndarray, u: np.ndarray, dt: float) -> np.ndarray:
@@ -482,23 +497,16 @@ def _foh_response(a: np.ndarray, bmat: np.ndarray, u: np.ndarray, dt: float) -> 
     big[:ns, :ns] = a * dt
     big[:ns, ns:ns + m] = bmat * dt
     big[ns:ns + m, ns + m:] = np.eye(m)
-    e = scipy.linalg.expm(big)
+    e = expm_small(big)
     ad = e[:ns, :ns]
     g1 = e[:ns, ns:ns + m]
     g2 = e[:ns, ns + m:]
     # s_{k+1} = Ad s_k + (G1 - G2) u_k + G2 u_{k+1}
-    drive = (g1 - g2) @ u[:, :-1] + g2 @ u[:, 1:]
-    k = u.shape[1]
-    lam, vec = np.linalg.eig(ad)
-    out = np.zeros((ns, k))
-    if np.linalg.cond(vec) < 1e8:
-        gd = np.linalg.solve(vec, drive)
-        xi = np.zeros((ns, k), dtype=complex)
-        for j, lj in enumerate(lam):
-            xi[j, 1:] = scipy.signal.lfilter([1.0], [1.0, -lj], gd[j])
-        out = (vec @ xi).real
-    else:  # pragma: no cover - defective A_d (repeated eigenvalues): plain recursion
-        for i in range(k - 1):
+    out = linear_recursion(ad, g1 - g2, g2, u)
+    if out is None:  # pragma: no cover - defective A_d (repeated eigenvalues): plain recursion
+        out = np.zeros((ns, u.shape[1]))
+        drive = (g1 - g2) @ u[:, :-1] + g2 @ u[:, 1:]
+        for i in range(u.shape[1] - 1):
             out[:, i + 1] = ad @ out[:, i] + drive[:, i]
     return out
 
@@ -588,8 +596,9 @@ def psd_gust_response(model: GustModel, *, speed: float | np.ndarray, scale: flo
     eye = np.eye(ns)
     for s in range(b):
         # unit gust at the first strip: w_g,p = exp(-i omega tau_p)
-        phase = np.exp(-1j * np.outer(om, model.delay[s]))  # (m, P)
-        fg = phase @ model.gust_weights[s].T  # (m, nx)
+        delays, weights = _delay_groups(model, s)
+        phase = np.exp(-1j * np.outer(om, delays))  # (m, G)
+        fg = phase @ weights.T  # (m, nx)
         rhs = fg @ model.b[s].T  # (m, ns)
         lhs = 1j * om[:, None, None] * eye[None] - model.a[s][None]
         states = np.linalg.solve(lhs, rhs[:, :, None])[:, :, 0]  # (m, ns)
@@ -634,7 +643,7 @@ class GustCase:
 
 
 def gust_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str, Any],
-                  modes: Any = None, n_out: int = 801) -> GustCase:
+                  modes: Any = None, n_out: int | None = None) -> GustCase:
     """Run both gust approaches of ``[gust]`` on a structural model (B samples).
 
     The air data are the standard atmosphere's at ``gust.altitude``; the speed is
@@ -653,8 +662,8 @@ def gust_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str, A
         The problem's options.
     modes : ModalResult, optional
         Precomputed modes.
-    n_out : int
-        Output times of the discrete gust.
+    n_out : int, optional
+        Output times of the discrete gust (default: see :func:`discrete_gust_response`).
 
     Returns
     -------

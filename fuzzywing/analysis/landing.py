@@ -42,12 +42,14 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+import scipy.optimize
 from scipy.integrate import solve_ivp
 
 from fuzzywing.analysis._dynamics import (
     StressRecovery,
     batch_param,
     batch_size,
+    expm_small,
     half_airplane_mass,
     modal_basis,
     modal_data,
@@ -69,7 +71,7 @@ __all__ = [
 
 #: Integrator tolerances: the energy-balance check (0.5 %) needs far less, but the peak of the
 #: tire force sets the landing stress and is cheap to resolve.
-_RTOL = 1e-8
+_RTOL = 1e-6
 _ATOL_SCALE = 1e-10
 
 
@@ -279,7 +281,12 @@ def landing_response(
 def _integrate_one(mg: np.ndarray, om: np.ndarray, zeta: float, bvec: np.ndarray, alpha: float,
                    beta: float, vv: float, a0: float, cos_t: float, duration: float,
                    k_out: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, int, bool, str]:
-    """One sample: phases in contact and in the air, restarted at each event."""
+    """One sample: contact phases by ``solve_ivp`` with events, flight phases exactly.
+
+    In the air the system is linear and unforced, so it is advanced by the matrix exponential
+    over the output step; a re-contact is bracketed on the output grid and located by
+    ``brentq`` on the exact solution, and the contact phase restarts there.
+    """
     n1 = bvec.size
     minv = np.linalg.inv(mg)
     kk = np.zeros(n1)
@@ -287,19 +294,24 @@ def _integrate_one(mg: np.ndarray, om: np.ndarray, zeta: float, bvec: np.ndarray
     cc = np.zeros(n1)
     cc[1:] = 2.0 * zeta * om
     minv_b = minv @ bvec
+    minv_k = minv * kk[None, :]
+    minv_c = minv * cc[None, :]
+    amat = np.zeros((2 * n1, 2 * n1))  # the unforced (flight) system y' = A y
+    amat[:n1, n1:] = np.eye(n1)
+    amat[n1:, :n1] = -minv_k
+    amat[n1:, n1:] = -minv_c
 
     def compression(t: float, y: np.ndarray) -> float:
         return -(-vv * t + 0.5 * a0 * t * t + bvec @ y[:n1]) * cos_t
 
-    def compression_rate(t: float, y: np.ndarray) -> float:
-        return -(-vv + a0 * t + bvec @ y[n1:]) * cos_t
-
     def rhs(t: float, y: np.ndarray) -> np.ndarray:
         x, v = y[:n1], y[n1:]
-        d = compression(t, y)
+        d = -(-vv * t + 0.5 * a0 * t * t + bvec @ x) * cos_t
         f = alpha * d**beta * cos_t if d > 0.0 else 0.0
-        acc = minv_b * f - minv @ (kk * x + cc * v)
-        return np.concatenate([v, acc])
+        out = np.empty(2 * n1)
+        out[:n1] = v
+        out[n1:] = minv_b * f - minv_k @ x - minv_c @ v
+        return out
 
     def lift_off(t: float, y: np.ndarray) -> float:
         return compression(t, y)
@@ -307,59 +319,72 @@ def _integrate_one(mg: np.ndarray, om: np.ndarray, zeta: float, bvec: np.ndarray
     lift_off.terminal = True  # type: ignore[attr-defined]
     lift_off.direction = -1.0  # type: ignore[attr-defined]
 
-    def touch_down(t: float, y: np.ndarray) -> float:
-        return compression(t, y)
-
-    touch_down.terminal = True  # type: ignore[attr-defined]
-    touch_down.direction = 1.0  # type: ignore[attr-defined]
-
     def peak(t: float, y: np.ndarray) -> float:
-        return compression_rate(t, y)
+        return -(-vv + a0 * t + bvec @ y[n1:]) * cos_t
 
     peak.direction = -1.0  # type: ignore[attr-defined]
 
     t_out = np.linspace(0.0, duration, k_out)
+    dt_out = t_out[1] - t_out[0]
+    step = expm_small(amat * dt_out)
     x_out = np.zeros((n1, k_out))
     d_out = np.zeros(k_out)
     y = np.zeros(2 * n1)
     t0 = 0.0
-    in_contact = True  # delta = 0 and d delta/dt = V_v cos(theta) > 0 at t = 0
     dmax = 0.0
     nfev = 0
     # scale of the displacements for the absolute tolerance: the rigid-mass energy balance
     scale = max(tire_deflection_energy(mg[0, 0], vv, alpha, beta), 1e-12)
     atol = _ATOL_SCALE * scale
-    max_phases = 64  # a bouncing gear re-contacts a few times in 0.3 s; guard against chatter
+    max_phases = 32  # a bouncing gear re-contacts a few times in 0.3 s; guard against chatter
     for _ in range(max_phases):
-        if t0 >= duration:
-            break
-        events = [lift_off, peak] if in_contact else [touch_down]
-        sel = (t_out >= t0) & (t_out <= duration)
+        # -- on the tire (delta = 0 and growing at t0) ------------------------------------------
         sol = solve_ivp(rhs, (t0, duration), y, method="RK45", rtol=_RTOL, atol=atol,
-                        events=events, dense_output=True, first_step=None)
+                        events=[lift_off, peak], dense_output=True)
         nfev += sol.nfev
         if not sol.success:
             return t_out, x_out, d_out, dmax, nfev, False, sol.message
         t_end = sol.t[-1]
-        sel &= t_out <= t_end
+        sel = (t_out >= t0) & (t_out <= t_end)
         if np.any(sel):
             ys = sol.sol(t_out[sel])
             x_out[:, sel] = ys[:n1]
-            d_out[sel] = [compression(tt, ys[:, i]) for i, tt in enumerate(t_out[sel])]
-        if in_contact and sol.t_events[1].size:
+            tt = t_out[sel]
+            d_out[sel] = -(-vv * tt + 0.5 * a0 * tt**2 + bvec @ ys[:n1]) * cos_t
+        if sol.t_events[1].size:
             dmax = max(dmax, max(compression(tt, yy) for tt, yy in
                                  zip(sol.t_events[1], sol.y_events[1], strict=True)))
-        if sol.status == 1 and t_end < duration:  # a terminal event: switch phase
-            y = sol.y[:, -1].copy()
-            t0 = t_end
-            in_contact = not in_contact
-            continue
-        # reached the end of the duration; a peak may sit at the very end (still compressing)
-        if in_contact:
-            dmax = max(dmax, compression(t_end, sol.y[:, -1]))
-        break
-    dmax = max(dmax, float(d_out.max()))
-    return t_out, x_out, d_out, dmax, nfev, True, "ok"
+        if not (sol.status == 1 and t_end < duration):
+            dmax = max(dmax, compression(t_end, sol.y[:, -1]))  # still compressing at the end
+            break
+        # -- in the air: exact, until the compression turns positive again ---------------------
+        t0, y = t_end, sol.y[:, -1].copy()
+        first = int(np.searchsorted(t_out, t0, side="right"))
+        if first >= k_out:
+            break
+        cur = expm_small(amat * (t_out[first] - t0)) @ y
+        t_prev, y_prev = t0, y
+        contact_at = None
+        for k in range(first, k_out):
+            if k > first:
+                cur = step @ cur
+            x_out[:, k] = cur[:n1]
+            d_out[k] = compression(t_out[k], cur)
+            if d_out[k] > 0.0:
+                contact_at = (t_prev, y_prev, k)
+                break
+            t_prev, y_prev = t_out[k], cur
+        if contact_at is None:
+            break
+        ta, ya, k = contact_at
+
+        def gap(t: float, ta: float = ta, ya: np.ndarray = ya) -> float:
+            return compression(t, expm_small(amat * (t - ta)) @ ya)
+
+        t0 = scipy.optimize.brentq(gap, ta, t_out[k], xtol=1e-12 * max(duration, 1.0))
+        y = expm_small(amat * (t0 - ta)) @ ya
+        d_out[k] = 0.0
+    return t_out, x_out, d_out, max(dmax, float(d_out.max())), nfev, True, "ok"
 
 
 # -- the landing case of a structural model ------------------------------------------------------

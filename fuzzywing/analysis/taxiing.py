@@ -45,13 +45,14 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-import scipy.signal
 
 from fuzzywing.analysis._dynamics import (
     StressRecovery,
     batch_param,
     batch_size,
     half_airplane_mass,
+    linear_recursion,
+    max_stress,
     modal_basis,
     modal_data,
     stress_history,
@@ -120,8 +121,8 @@ class TaxiResult:
         Rigid heave [m] and pitch [rad] increments (pitch 0 without a pitch inertia).
     modal : ndarray, shape (B, N, k)
         Wing modal coordinates [kg^(1/2) m].
-    stress : ndarray, shape (B, k)
-        Stress magnitude of the wing's elastic increment [Pa].
+    stress : ndarray, shape (B, k), or None
+        Stress magnitude of the wing's elastic increment [Pa] (``None`` when not kept).
     max_stress : ndarray, shape (B,)
         Maximum over time [Pa] (the taxi stress of Eq. (7)).
     locked : ndarray of bool, shape (B,)
@@ -142,7 +143,7 @@ class TaxiResult:
     heave: np.ndarray
     pitch: np.ndarray
     modal: np.ndarray
-    stress: np.ndarray
+    stress: np.ndarray | None
     max_stress: np.ndarray
     locked: np.ndarray
     nit: int
@@ -199,6 +200,7 @@ def taxi_response(
     stress: StressRecovery | None = None,
     gravity: float = G0,
     method: str = "auto",
+    keep_stress: bool = True,
 ) -> TaxiResult:
     """Integrate a taxi run over a runway profile.
 
@@ -238,6 +240,10 @@ def taxi_response(
         ``"auto"``: the locked linear solution, with the step-by-step nonlinear integration for
         the samples where it is not admissible; ``"linear"``: the locked solution only (ignores
         friction limits and lift-off); ``"stepwise"``: the nonlinear integration for every sample.
+    keep_stress : bool
+        Return the stress history; if false only its maximum is computed (by the exact bounded
+        search of :func:`~fuzzywing.analysis._dynamics.max_stress`, much cheaper) and
+        ``stress`` is ``None``.
 
     Returns
     -------
@@ -368,16 +374,21 @@ def taxi_response(
         nit = k_steps
         success = conv
     q = xa[:, iq:, :]
+    sig: np.ndarray | None
     if stress is None or n == 0:
         sig = np.zeros((b, t.size))
-    else:
+        peak = np.zeros(b)
+    elif keep_stress:
         sig = np.concatenate([stress_history(stress, q[:, :, i:i + _STRESS_CHUNK])
                               for i in range(0, t.size, _STRESS_CHUNK)], axis=1)
+        peak = sig.max(axis=1)
+    else:
+        sig, peak = None, max_stress(stress, q)
     path = "stepwise" if method == "stepwise" else (
         f"linear; stepwise for {int(need.sum())} of {b}" if np.any(need) else "linear")
     return TaxiResult(t=t, runway=r, tire_force=tire, oleo_force=oleo, heave=xa[:, 0, :],
                       pitch=xa[:, 1, :] if pitched else np.zeros((b, t.size)), modal=q,
-                      stress=sig, max_stress=sig.max(axis=1), locked=locked, nit=nit,
+                      stress=sig, max_stress=peak, locked=locked, nit=nit,
                       success=success, message=path if success else path + "; step solve "
                       "did not converge")
 
@@ -417,18 +428,13 @@ def _locked_path(ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: np.ndarray
     k_l = ka + np.einsum("i,in,im->nm", kt, c, c)
     inp = (c * kt[:, None]).T  # (na, 2): tire spring forces k_i r_i at the attachments
     ad, bh, _ = _trapezoid(m_l, ca, k_l, inp, h)
-    lam, vec = np.linalg.eig(ad)
-    if np.linalg.cond(vec) > 1e8:
+    s = linear_recursion(ad, bh, bh, r)
+    if s is None:
         return None
-    g = np.linalg.solve(vec, bh @ (r[:, :-1] + r[:, 1:]))  # (2na, k-1)
-    xi = np.zeros((lam.size, r.shape[1]), dtype=complex)
-    for j, lj in enumerate(lam):
-        # xi_{k+1} = lam xi_k + g_k with xi_0 = 0
-        xi[j, 1:] = scipy.signal.lfilter([1.0], [1.0, -lj], g[j])
-    s = (vec @ xi).real
     na = ma.shape[0]
     x, xd = s[:na], s[na:]
-    acc = np.linalg.solve(m_l, inp @ r - ca @ xd - k_l @ x)
+    minv = np.linalg.inv(m_l)
+    acc = (minv @ inp) @ r - (minv @ ca) @ xd - (minv @ k_l) @ x
     return x, acc
 
 
@@ -559,7 +565,7 @@ class TaxiCase:
 
 
 def taxi_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str, Any],
-                  modes: Any = None, method: str = "auto") -> TaxiCase:
+                  modes: Any = None, method: str = "auto", keep_stress: bool = True) -> TaxiCase:
     """Run the taxi case of ``[taxi]`` on a structural model (B samples).
 
     Half-airplane model: the sprung mass is half of ``taxi.airplane_weight`` (Table 3's
@@ -581,6 +587,8 @@ def taxi_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str, A
         Precomputed modes.
     method : str
         See :func:`taxi_response`.
+    keep_stress : bool
+        Keep the stress history (see :func:`taxi_response`).
 
     Returns
     -------
@@ -624,7 +632,8 @@ def taxi_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str, A
         gear_distance=params["taxi.gear_distance"], profile=profile,
         time_step=params["taxi.time_step"], duration=duration, omega=basis.omega,
         coupling=basis.coupling, gear_shape=basis.at_station(params["landing.gear_station"]),
-        damping=params["taxi.damping"], pitch_inertia=pitch, stress=basis.stress, method=method)
+        damping=params["taxi.damping"], pitch_inertia=pitch, stress=basis.stress, method=method,
+        keep_stress=keep_stress)
     tip = np.einsum("bn,bnk->bk", basis.tip, res.modal)
     return TaxiCase(result=res, tip_deflection=tip, profile=profile)
 
@@ -634,7 +643,8 @@ def taxi_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str, A
 def taxi_analysis(ctx: AnalysisContext) -> dict[str, np.ndarray]:
     """Taxiing over the runway of ``[options].runway_profile``: maximum wing stress."""
     n = int(round(float(np.asarray(ctx.params["taxi.modes"]).reshape(-1)[0])))
-    case = taxi_of_model(ctx.model, ctx.params, ctx.options, modes=ctx.modes(n))
+    case = taxi_of_model(ctx.model, ctx.params, ctx.options, modes=ctx.modes(n),
+                         keep_stress=False)
     ctx.store["taxiing"] = case
     return {"stress_taxi": case.result.max_stress,
             "taxi_tire_force": case.result.tire_force[:, 0, :].max(axis=1),

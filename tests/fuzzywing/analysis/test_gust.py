@@ -201,3 +201,18 @@ def test_example1_long_gust_on_a_heavy_airplane_is_quasi_static():
     q = np.einsum("bdn,bdk->bnk", basis.shapes, load) / basis.omega[:, :, None] ** 2
     static = basis.stress(q)[0, 0]
     assert case.discrete.max_stress[0] == pytest.approx(static, rel=2e-3)
+
+
+def test_small_matrix_exponential_matches_scipy():
+    import scipy.linalg
+
+    from fuzzywing.analysis._dynamics import expm_small
+
+    rng = np.random.default_rng(7)
+    for n, scale in ((2, 0.1), (6, 3.0), (16, 40.0)):
+        a = rng.normal(size=(n, n)) * scale
+        ref = scipy.linalg.expm(a)
+        np.testing.assert_allclose(expm_small(a), ref, rtol=0, atol=1e-11 * np.abs(ref).max())
+    # a nilpotent (defective) matrix: exp([[0, t], [0, 0]]) = [[1, t], [0, 1]]
+    np.testing.assert_allclose(expm_small(np.array([[0.0, 2.5], [0.0, 0.0]])),
+                               [[1.0, 2.5], [0.0, 1.0]], atol=1e-15)

@@ -153,3 +153,51 @@ def test_example1_taxi_over_the_stochastic_runway():
     prob = load_problem("example1")
     res = analyze(prob, analyses=["taxiing"], options={"runway_profile": "psd"})
     assert np.isfinite(res["stress_taxi"][0]) and res["stress_taxi"][0] > 0
+
+
+# -- the helpers of the fast path -----------------------------------------------------------------
+
+
+def test_linear_recursion_matches_the_plain_loop():
+    from fuzzywing.analysis._dynamics import linear_recursion
+
+    rng = np.random.default_rng(2)
+    a = rng.normal(size=(6, 6))
+    ad = 0.9 * a / np.abs(np.linalg.eigvals(a)).max()  # a stable step matrix, complex pairs
+    b0, b1 = rng.normal(size=(6, 2)), rng.normal(size=(6, 2))
+    u = rng.normal(size=(2, 300))
+    ref = np.zeros((6, 300))
+    for k in range(299):
+        ref[:, k + 1] = ad @ ref[:, k] + b0 @ u[:, k] + b1 @ u[:, k + 1]
+    np.testing.assert_allclose(linear_recursion(ad, b0, b1, u), ref, rtol=0, atol=1e-10)
+    # a defective (Jordan) step matrix is refused rather than solved badly
+    jordan = np.array([[1.0, 1.0], [0.0, 1.0]])
+    assert linear_recursion(jordan, np.ones((2, 1)), np.ones((2, 1)), np.ones((1, 5))) is None
+
+
+def test_bounded_max_stress_search_is_exact():
+    # the Example 1 beam's stress of a 5-mode taxi history: the bounded search returns exactly
+    # the maximum of the full history while evaluating few of its times
+    from fuzzywing import load_problem
+    from fuzzywing.analysis._dynamics import max_stress, modal_basis, stress_history
+    from fuzzywing.kernel import _params
+    from fuzzywing.structure import build_model
+
+    prob = load_problem("example1")
+    params, _ = _params(prob, None, 1)
+    model = build_model(prob, prob.design.x0[None, :], params)
+    basis = modal_basis(model, 5)
+    rng = np.random.default_rng(5)
+    t = np.linspace(0, 3, 3000)
+    q = np.stack([np.sin(w * t + ph) * amp for w, ph, amp in
+                  zip(rng.uniform(1, 40, 5), rng.uniform(0, 6, 5), [1, 0.5, 0.2, 0.1, 0.05],
+                      strict=True)])[None]
+    calls = []
+
+    def counted(qq):
+        calls.append(qq.shape[2])
+        return basis.stress(qq)
+
+    full = stress_history(basis.stress, q).max(axis=1)
+    assert max_stress(counted, q)[0] == full[0]
+    assert sum(calls) < q.shape[2]
