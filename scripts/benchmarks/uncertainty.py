@@ -5,7 +5,9 @@ Figures (targets from the package's issue):
 - mc_overhead_s_<sampler>: wall time of a 10^5-sample Monte Carlo run of a trivial model
   (target <= 0.5 s): sampling, inverse CDFs, chunking and the result object.
 - dask_speedup: serial time over Dask (LocalCluster, 2 worker processes) time for a Monte Carlo
-  run whose model spins the CPU for 10 ms per chunk (target >= 1.5); cluster start excluded.
+  run of 100 chunks whose model spins the CPU for 10 ms per chunk (target >= 1.5); cluster
+  start excluded. The same with a model that sleeps 10 ms instead (executor overhead without
+  competition for the cores), for Dask and for a 2-thread pool.
 """
 
 from __future__ import annotations
@@ -65,13 +67,20 @@ def _mc_figures() -> dict[str, float]:
 
 
 class _Spin:
-    """A model that keeps one CPU busy for a fixed time per call (one call per chunk)."""
+    """A model taking a fixed time per call (one call per chunk).
 
-    def __init__(self, seconds: float) -> None:
+    ``cpu=True`` keeps one CPU busy (and holds the GIL); ``cpu=False`` sleeps, which isolates
+    the overhead of the executor machinery from competition for the two cores.
+    """
+
+    def __init__(self, seconds: float, cpu: bool = True) -> None:
         self.seconds = seconds
+        self.cpu = cpu
 
     def __call__(self, d):
         t0 = time.perf_counter()
+        if not self.cpu:
+            time.sleep(self.seconds)
         acc = 0.0
         while time.perf_counter() - t0 < self.seconds:
             acc += 1.0
@@ -83,28 +92,36 @@ def _dask_figures() -> dict[str, float | str]:
         import distributed
     except ImportError:
         return {"dask_speedup": "distributed not installed"}
+    from concurrent.futures import ThreadPoolExecutor
+
     inputs = {"x": stats.norm(0.0, 1.0)}
-    model = _Spin(0.010)
     n_chunks = 100
     chunk = 100
 
-    def run(executor):
+    def run(model, executor):
         mode = MonteCarlo(n=n_chunks * chunk, seed=3, chunk_size=chunk, executor=executor,
                           progress=False)
         return propagate(model, inputs, mode)
 
-    t_serial = _best(lambda: run(None), 3)
+    cpu, sleep = _Spin(0.010, cpu=True), _Spin(0.010, cpu=False)
+    t_serial = _best(lambda: run(cpu, None), 3)
+    t_serial_sleep = _best(lambda: run(sleep, None), 3)
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        t_threads_sleep = _best(lambda: run(sleep, pool), 3)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   host="127.0.0.1", dashboard_address=None) as cluster:
         with distributed.Client(cluster) as client:
             ex = client.get_executor()
-            run(ex)  # warm-up: ships the model and imports on the workers
-            t_dask = _best(lambda: run(ex), 3)
-            same = bool(np.array_equal(run(ex).outputs["z"], run(None).outputs["z"]))
+            run(cpu, ex)  # warm-up: ships the model and imports on the workers
+            t_dask = _best(lambda: run(cpu, ex), 3)
+            t_dask_sleep = _best(lambda: run(sleep, ex), 3)
+            same = bool(np.array_equal(run(cpu, ex).outputs["z"], run(cpu, None).outputs["z"]))
     return {
         "dask_serial_s": round(t_serial, 3),
         "dask_2workers_s": round(t_dask, 3),
         "dask_speedup": round(t_serial / t_dask, 2),
+        "dask_speedup_sleep_model": round(t_serial_sleep / t_dask_sleep, 2),
+        "threads_speedup_sleep_model": round(t_serial_sleep / t_threads_sleep, 2),
         "dask_same_results": str(same),
     }
 

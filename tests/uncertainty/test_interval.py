@@ -115,6 +115,18 @@ def test_binary_ops_are_tight(xp, yq, op):
     assert mp(r.hi) <= hi_ex + 3 * ulp(hi_ex)
 
 
+@settings(max_examples=200, deadline=None)
+@given(interval_and_point(), interval_and_point(positive))
+def test_division_is_tight(xp, yq):
+    (x, _), (y, _) = xp, yq
+    corners = [mp(a) / mp(b) for a in (x.lo, x.hi) for b in (y.lo, y.hi)]
+    r = x / y
+    lo_ex, hi_ex = min(corners), max(corners)
+    assert mp(r.lo) <= lo_ex and mp(r.hi) >= hi_ex
+    assert mp(r.lo) >= lo_ex - 3 * ulp(lo_ex)
+    assert mp(r.hi) <= hi_ex + 3 * ulp(hi_ex)
+
+
 @settings(max_examples=150, deadline=None)
 @given(st.data(), st.sampled_from(["sqrt", "exp", "log", "arctan", "sin", "cos"]))
 def test_unary_functions_tight_on_points(data, name):
