@@ -164,7 +164,7 @@ def _design(problem: Problem, x: Any) -> np.ndarray:
 
 
 def _params(problem: Problem, params: Mapping[str, Any] | None, b: int) -> tuple[
-        dict[str, np.ndarray], int]:
+        _BatchParams, int]:
     given = dict(params or {})
     unknown = [k for k in given if k not in problem.params]
     if unknown:
@@ -197,12 +197,46 @@ def _params(problem: Problem, params: Mapping[str, Any] | None, b: int) -> tuple
         raise DomainError(f"batch sizes of x and params do not agree: {exc}",
                           quantity="params") from exc
     batch = int(bb[0])
-    for key, value in out.items():
-        if key in given:
-            out[key] = np.broadcast_to(value, (batch,))
-        elif not isinstance(value, np.ndarray):
-            out[key] = np.full(batch, float(value))
-    return out, batch
+    arrays = {k: np.broadcast_to(out[k], (batch,)) for k in given}
+    return _BatchParams(arrays, {k: v for k, v in out.items() if k not in given}, batch), batch
+
+
+class _BatchParams(Mapping[str, np.ndarray]):
+    """Every parameter as an array (B,): given ones as passed, nominal ones made on access.
+
+    List-valued data (polylines of the FE wing) are returned as stored, without a batch axis.
+    """
+
+    def __init__(self, arrays: dict[str, np.ndarray], nominal: dict[str, Any], batch: int
+                 ) -> None:
+        self._arrays = arrays
+        self._nominal = nominal
+        self._batch = batch
+        self._made: dict[str, np.ndarray] = {}
+        self._keys = (*arrays, *nominal)
+
+    def __getitem__(self, key: str) -> np.ndarray:
+        if key in self._arrays:
+            return self._arrays[key]
+        if key in self._made:
+            return self._made[key]
+        value = self._nominal[key]  # KeyError for an unknown key, as a dict
+        arr = value if isinstance(value, np.ndarray) else np.full(self._batch, float(value))
+        self._made[key] = arr
+        return arr
+
+    def __iter__(self) -> Any:
+        return iter(self._keys)
+
+    def __len__(self) -> int:
+        return len(self._keys)
+
+    def __contains__(self, key: object) -> bool:
+        return key in self._arrays or key in self._nominal
+
+    def chunk(self, sl: slice, size: int) -> _BatchParams:
+        """Return the samples ``sl`` (``size`` of them)."""
+        return _BatchParams({k: v[sl] for k, v in self._arrays.items()}, self._nominal, size)
 
 
 # -- constraints and units ----------------------------------------------------------------------
@@ -234,18 +268,22 @@ def _constraints(values: Mapping[str, np.ndarray], params: Mapping[str, np.ndarr
     return out
 
 
-def _display_unit(problem: Problem, name: str, si: str) -> str:
-    params = problem.params
-    if name in ("frequencies", "flutter_frequency") and "limits.frequency_1_lower" in params:
-        return params["limits.frequency_1_lower"].unit or si
-    for key in (f"limits.{name}", f"limits.{name}_upper", f"limits.{name}_lower"):
-        if key in params and params[key].unit:
-            return params[key].unit
-    prefixes = [k.removeprefix("limits.") for k in params if k.startswith("limits.")]
-    best = max((p for p in prefixes if name.startswith(p + "_")), key=len, default=None)
-    if best is not None and params[f"limits.{best}"].unit:
-        return params[f"limits.{best}"].unit
-    return si
+def _display_units(problem: Problem, units: Mapping[str, str]) -> dict[str, str]:
+    """Return the paper's unit of each response: that of its limit (or the limit it extends)."""
+    limits = {k.removeprefix("limits."): p.unit for k, p in problem.params.items()
+              if k.startswith("limits.") and p.unit}
+    out = {}
+    for name, si in units.items():
+        if name in ("frequencies", "flutter_frequency") and "frequency_1_lower" in limits:
+            out[name] = limits["frequency_1_lower"]
+            continue
+        unit = next((limits[k] for k in (name, f"{name}_upper", f"{name}_lower")
+                     if k in limits), None)
+        if unit is None:
+            best = max((k for k in limits if name.startswith(k + "_")), key=len, default=None)
+            unit = limits[best] if best is not None else si
+        out[name] = unit
+    return out
 
 
 # -- the kernel ------------------------------------------------------------------------------------
@@ -307,9 +345,8 @@ def analyze(problem: Problem, x: Any = None, params: Mapping[str, Any] | None = 
     pieces: list[dict[str, np.ndarray]] = []
     for start in range(0, batch, max(int(chunk_size), 1)):
         sl = slice(start, min(start + int(chunk_size), batch))
-        sub = {k: (v[sl] if np.ndim(v) == 1 and v.shape[0] == batch and
-                   not isinstance(problem.params[k].value, np.ndarray) else v)
-               for k, v in pvals.items()}
+        sub = pvals if (sl.start == 0 and sl.stop == batch) else \
+            pvals.chunk(sl, sl.stop - sl.start)
         model = build_model(problem, xs[sl], sub)
         ctx = AnalysisContext(problem, model, xs[sl], sub, problem.options)
         for n in names:
@@ -321,6 +358,6 @@ def analyze(problem: Problem, x: Any = None, params: Mapping[str, Any] | None = 
     for n in names:
         units.update(ANALYSES[n].responses)
     units = {k: units.get(k, "dimensionless") for k in values}
-    display = {k: _display_unit(problem, k, u) for k, u in units.items()}
+    display = _display_units(problem, units)
     return Response(problem.name, problem.design.names, np.array(xs), values, units, display,
                     _constraints(values, pvals), problem.design.units)

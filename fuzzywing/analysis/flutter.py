@@ -220,18 +220,18 @@ class FlutterResult:
 def _charpoly(a: np.ndarray) -> np.ndarray:
     """Characteristic polynomial coefficients (B, N+1), leading 1 (Faddeev-LeVerrier)."""
     b, n, _ = a.shape
-    diag = np.arange(n)
     coeffs = np.empty((b, n + 1))
     coeffs[:, 0] = 1.0
     m = a.copy()
-    ck = -np.einsum("bii->b", a)
+    ck = -a.reshape(b, n * n)[:, ::n + 1].sum(axis=1)  # minus the trace
     coeffs[:, 1] = ck
-    m[:, diag, diag] += ck[:, None]
+    m.reshape(b, n * n)[:, ::n + 1] += ck[:, None]
     for k in range(2, n + 1):
         am = np.matmul(a, m)
-        ck = -np.einsum("bii->b", am) / k
+        flat = am.reshape(b, n * n)
+        ck = flat[:, ::n + 1].sum(axis=1) / -k
         coeffs[:, k] = ck
-        am[:, diag, diag] += ck[:, None]
+        flat[:, ::n + 1] += ck[:, None]
         m = am
     return coeffs
 
