@@ -54,7 +54,7 @@ class PenaltyOptions:
     ctol: float = 1e-8
     penalty_type: str = "exterior"
     multipliers: bool = True
-    r0: float = 10.0
+    r0: float = 10.0  # first penalty, relative to max(1, |f(x0)|)
     growth: float = 10.0
     r_limit: float = 1e12
     eps0: float = 0.1
@@ -109,12 +109,14 @@ def _inner_solve(pen: Callable[[Array], tuple[float, Array]], x: Array,
             options={"maxiter": int(opts.inner_maxiter), "gtol": float(opts.inner_gtol),
                      "ftol": 1e-15, "maxcor": 20},
         )
-        if res.success or "ABNORMAL" not in str(res.message):
+        # an abnormal end after progress is L-BFGS-B at the limit of its precision: keep it;
+        # only a line search that fails at once (a steep wall at x) calls for the fall-back
+        if res.success or "ABNORMAL" not in str(res.message) or res.nit > 0:
             return res
     from .sqp import SQPOptions, minimize_sqp
 
     inner = NLP(pen, x, (), True, bounds, ())
-    sres = minimize_sqp(inner, SQPOptions(maxiter=int(opts.inner_maxiter),
+    sres = minimize_sqp(inner, SQPOptions(maxiter=min(int(opts.inner_maxiter), 200),
                                           tol=float(opts.inner_gtol) * 10, soc=False))
     return OptimizeResult(x=sres.x, success=sres.success, nit=sres.nit,
                           message=sres.message)
@@ -131,7 +133,7 @@ def minimize_penalty(nlp: NLP, opts: PenaltyOptions,
     lam_e = np.zeros(nlp.m_eq)
     lam_i = np.zeros(nlp.m_in)
     scale = max(1.0, abs(f0))
-    r = float(opts.r0) if exterior else float(opts.r0) * scale
+    r = float(opts.r0) * scale
     r_first = r
     eps0 = float(opts.eps0)
     history: list[dict[str, Any]] = []
@@ -246,6 +248,9 @@ def minimize_penalty(nlp: NLP, opts: PenaltyOptions,
 
     viol = NLP.violation(ce, ci)
     message = STATUS_MESSAGES[status]
+    if status == 0:
+        message = ("Optimization terminated successfully (constraints satisfied, objective and "
+                   "multiplier estimates settled).")
     if status in (1, 6):
         message += f" Last inner solve: {inner_msg}"
     if status == 1 and viol > opts.ctol:

@@ -298,7 +298,7 @@ class NLP:
         ji = np.array([s * jacs[b][i] for b, i, s, _ in self._in_src]).reshape(self.m_in, self.n)
         return je, ji
 
-    # --------------------------------------------------------------- helpers
+    # --------------------------------------------------------------- utilities
     @staticmethod
     def violation(ce: Array, ci: Array) -> float:
         """Largest constraint violation ``max(|c_E|, max(0, -c_I))``; 0 if none."""

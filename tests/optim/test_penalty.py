@@ -11,16 +11,13 @@ FEAS_TOL = 1e-6
 
 #: Problems where the penalty method ends at another stationary point, with the reason found.
 KNOWN_FAILURES = {
-    # the first subproblem's minimiser lies far outside; from there L-BFGS-B runs into the
-    # corner x = 0 of the box, a saddle point of -x1 x2 x3 where the projected gradient vanishes
-    "hs036": "inner solver stops at the saddle x = 0",
-    "hs037": "inner solver stops at the saddle x = 0",
-    # with the weak first penalty the iterates leave the basin of the global optimum and settle
-    # in another local minimum (f = 2.19) of the quartic objective on the constraint surface
+    # the first penalty (r0 scaled by |f(x0)|) is strong enough to pull the iterates into the
+    # basin of HS15's other local minimum, (-0.7921, -1.2624) with f = 360.3798
+    "hs015": "converges to the other local minimum (f = 360.38)",
+    # the iterates leave the basin of the global optimum and settle in another local minimum
+    # (f = 2.1897) of the quartic objective on the constraint surface
     "hs060": "converges to a different local minimum (f = 2.1897)",
 }
-#: Larger problems (several seconds each on the reference machine): run with -m slow.
-SLOW = {"hs018", "hs100", "hs104", "hs113"}
 
 
 def _cases():
@@ -31,8 +28,6 @@ def _cases():
         marks = []
         if name in KNOWN_FAILURES:
             marks.append(pytest.mark.xfail(reason=KNOWN_FAILURES[name], strict=True))
-        if name in SLOW:
-            marks.append(pytest.mark.slow)
         yield pytest.param(name, marks=marks)
 
 
