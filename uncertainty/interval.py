@@ -524,7 +524,8 @@ class Interval:
 
     def reshape(self, *shape: Any) -> Interval:
         """Return the same intervals with the bound arrays reshaped."""
-        lo, hi = self.lo.reshape(*shape).copy(), self.hi.reshape(*shape).copy()
+        shp = shape[0] if len(shape) == 1 and isinstance(shape[0], tuple) else tuple(shape)
+        lo, hi = self.lo.reshape(shp).copy(), self.hi.reshape(shp).copy()
         return Interval._make(lo, hi, self._cap)
 
     def broadcast_to(self, shape: tuple[int, ...]) -> Interval:

@@ -82,6 +82,11 @@ UNARY = {
     "cube": (lambda x: x**3, lambda v: v**3, st.floats(-1e4, 1e4)),
     "pow2.5": (lambda x: x**2.5, lambda v: v ** mpmath.mpf(2.5), positive),
     "pow-2": (lambda x: x**-2, lambda v: v**-2, positive),
+    "pow-3": (lambda x: x**-3, lambda v: v**-3, positive),
+    "pow7": (lambda x: x**7, lambda v: v**7, st.floats(-100, 100)),
+    "neg": (np.negative, lambda v: -v, finite),
+    "reciprocal": (np.reciprocal, lambda v: 1 / v, positive),
+    "rpow": (lambda x: 2.0**x, lambda v: mpmath.mpf(2) ** v, st.floats(-50, 50)),
 }
 
 
@@ -91,6 +96,26 @@ def test_unary_functions_enclose_point_values(data, name):
     f_iv, f_mp, domain = UNARY[name]
     x, p = data.draw(interval_and_point(domain))
     assert encloses(f_iv(x), f_mp(mp(p)))
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(interval_and_point(), min_size=1, max_size=12),
+       st.lists(interval_and_point(), min_size=12, max_size=12))
+def test_sum_and_dot_enclose_point_values(xs, ys):
+    n = len(xs)
+    x = Interval.stack([v for v, _ in xs])
+    y = Interval.stack([v for v, _ in ys[:n]])
+    px = [mp(p) for _, p in xs]
+    py = [mp(p) for _, p in ys[:n]]
+    assert encloses(x.sum(), mpmath.fsum(px))
+    assert encloses(x @ y, mpmath.fsum(a * b for a, b in zip(px, py, strict=True)))
+
+
+@settings(max_examples=150, deadline=None)
+@given(interval_and_point(st.floats(0.01, 100)), interval_and_point(st.floats(-3, 3)))
+def test_interval_power_encloses_point_values(xp, yq):
+    (x, p), (y, q) = xp, yq
+    assert encloses(x**y, mp(p) ** mp(q))
 
 
 @settings(max_examples=150, deadline=None)
