@@ -185,13 +185,13 @@ def _solve_qpsolvers(qp: QP, solver: str, settings: dict[str, object]) -> QPResu
     problem = _to_problem(qp)
     if qp.b_eq.size == 0 and qp.b_in.size == 0 and problem.lb is None:
         # unconstrained: H is positive definite here, a Cholesky solve is exact
-        d = np.linalg.solve(0.5 * (qp.H + qp.H.T), -qp.g)
+        d = np.asarray(np.linalg.solve(0.5 * (qp.H + qp.H.T), -qp.g), dtype=np.float64)
         z = np.zeros(0)
         return QPResult(True, "solved", "linalg", d, z, z, np.zeros(qp.n), 0.0, 0.0)
     try:
         with warnings.catch_warnings(), _quiet_stdout(solver == "osqp"):
             warnings.simplefilter("ignore")
-            sol = qpsolvers.solve_problem(problem, solver=solver, **settings)
+            sol = qpsolvers.solve_problem(problem, solver, None, False, **settings)
     except Exception as e:  # a back-end crash is a failed QP, recovered by the caller
         return QPResult(False, "failed", solver, detail=f"{type(e).__name__}: {e}")
     if not sol.found or sol.x is None or not np.all(np.isfinite(sol.x)):

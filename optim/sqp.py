@@ -82,7 +82,7 @@ class _Hessian:
     def __init__(self, nlp: NLP, spec: str | Callable[..., Any]) -> None:
         self.nlp = nlp
         self.bfgs = DampedBFGS(nlp.n) if spec == "bfgs" else None
-        self.user = None if spec == "bfgs" else spec
+        self.user: Callable[..., Any] | None = None if isinstance(spec, str) else spec
         self._two_args = False
         if self.user is not None:
             try:

@@ -12,7 +12,7 @@ clip it into the box, as scipy does.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -64,7 +64,7 @@ class TestProblem:
     f_star: float
     eq: Callable[[Array], Array] | None = None
     ineq: Callable[[Array], Array] | None = None
-    bounds: list[tuple[float | None, float | None]] | None = None
+    bounds: Sequence[tuple[float | None, float | None]] | None = None
     x_star: Array | None = None
     smooth: bool = True
     source: str = HS_SOURCE
@@ -116,7 +116,7 @@ class TestProblem:
         return k
 
 
-def _a(*v: float) -> Array:
+def _a(*v: Any) -> Array:
     return np.array(v, dtype=float)
 
 

@@ -154,3 +154,15 @@ def test_callback_can_stop():
 
     res = optim.minimize(rosen, [-1.2, 1.0], callback=cb)
     assert res.status == 5 and len(calls) == 2 and not res.success
+
+
+def test_optim_imports_neither_other_package():
+    import subprocess
+    import sys
+
+    code = ("import sys, optim, optim.testing, optim.penalty; "
+            "bad = [m for m in sys.modules if m.split('.')[0] in ('fuzzywing', 'uncertainty')]; "
+            "print(','.join(bad))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == ""
