@@ -5,11 +5,11 @@ The paper does not state the runway. Two profiles are offered (docs/loads.md):
 ``"one_minus_cosine"`` (default)
     A single bump ``r(x) = h/2 (1 - cos(2 pi x / L))`` for ``0 <= x <= L``, flat elsewhere, with
     ``h = [options.runway].bump_height`` and ``L = [options.runway].bump_length``. This is the
-    discrete-bump idealization of the airworthiness codes (e.g. the "1-cosine bump" of
-    CS-25.491 / AMC 25.491 practice).
+    discrete-bump idealization commonly used for ground loads.
 ``"psd"``
     A stochastic roughness profile with the one-sided elevation spectrum of Houbolt's runway model,
-    ``Phi(Omega) = C / Omega^2`` [m^2 / (rad/m)] (Houbolt, Steiner & Pratt, NASA TR R-199, 1964;
+    ``Phi(Omega) = C / Omega^2`` [m^2 / (rad/m)] (J. C. Houbolt, "Runway roughness studies in the
+    aeronautical field", J. Air Transport Div. ASCE 87, 1961;
     ``C = [options.runway].roughness_coefficient``), generated as a sum of harmonics with
     random phases from ``numpy.random.default_rng(seed)`` over wavelengths from
     :data:`MIN_WAVELENGTH` to the profile length (``[options.runway].bump_length`` is used as
@@ -91,8 +91,8 @@ class RoughnessProfile(RunwayProfile):
     Attributes
     ----------
     coefficient : float
-        Roughness coefficient ``C`` [m] (Houbolt's ``A``; about 2e-6 ft for a smooth and 8e-5 ft
-        for a rough runway, NASA TR R-199).
+        Roughness coefficient ``C`` [m] of the spectrum (the problem file's default, 5e-6 ft, is
+        a documented choice, not a measured runway).
     length : float
         Length of the rough stretch [m]; the profile is tapered to zero over one
         :data:`MIN_WAVELENGTH` at each end so that the gear enters and leaves it smoothly.

@@ -1,0 +1,84 @@
+"""Speed of the three dynamic load cases (landing, taxiing, gust) for one Example 1 design.
+
+The beam model and its modes are built once (as the kernel does before the load cases); what is
+timed is landing (solve_ivp with events, exact flight phase), taxiing (18,000 trapezoidal steps of
+0.002 s over the default 1-cosine bump, the bounded stress search) and gust (1-cosine gust in
+the time domain and the von Karman PSD), the way the registered analyses call them. Target:
+<= 50 ms for the three. Measured in this process and in a child process with
+``OPENBLAS_NUM_THREADS=1`` (on a shared 2-core machine threaded BLAS contends with other
+processes); wall and CPU time, the minimum over the repeats.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import time
+
+REPEATS = 15
+
+
+def _measure() -> dict[str, float | int]:
+    import fuzzywing as fw
+    from fuzzywing.analysis.gust import gust_of_model
+    from fuzzywing.analysis.landing import landing_of_model
+    from fuzzywing.analysis.taxiing import taxi_of_model
+    from fuzzywing.commands.loads import _params
+    from fuzzywing.structure import build_model
+
+    problem = fw.load_problem("example1")
+    params = _params(problem)
+    opts = problem.options
+    t0 = time.perf_counter()
+    model = build_model(problem, problem.design.x0[None, :], params)
+    modes = model.modes(5)
+    setup = time.perf_counter() - t0
+    cases = {
+        "landing": lambda: landing_of_model(model, params, opts, modes).result.max_stress,
+        "taxiing": lambda: taxi_of_model(model, params, opts, modes,
+                                         keep_stress=False).result.max_stress,
+        "gust": lambda: gust_of_model(model, params, opts, modes).discrete.max_stress,
+    }
+    out: dict[str, float | int] = {"model_and_modes_ms": round(1e3 * setup, 2)}
+    total_wall = total_cpu = 0.0
+    for name, run_case in cases.items():
+        run_case()  # warm caches
+        walls, cpus = [], []
+        for _ in range(REPEATS):
+            w0, c0 = time.perf_counter(), time.process_time()
+            run_case()
+            walls.append(time.perf_counter() - w0)
+            cpus.append(time.process_time() - c0)
+        out[f"{name}_wall_ms"] = round(1e3 * min(walls), 2)
+        out[f"{name}_cpu_ms"] = round(1e3 * min(cpus), 2)
+        total_wall += min(walls)
+        total_cpu += min(cpus)
+    out["three_cases_wall_ms"] = round(1e3 * total_wall, 2)
+    out["three_cases_cpu_ms"] = round(1e3 * total_cpu, 2)
+    out["repeats"] = REPEATS
+    return out
+
+
+def run() -> dict[str, float | int | str]:
+    figures: dict[str, float | int | str] = dict(_measure())
+    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1",
+           "MKL_NUM_THREADS": "1"}
+    code = ("import json, importlib.util, sys; "
+            f"spec = importlib.util.spec_from_file_location('b', {str(__file__)!r}); "
+            "m = importlib.util.module_from_spec(spec); spec.loader.exec_module(m); "
+            "print(json.dumps(m._measure()))")
+    proc = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                          check=False)
+    if proc.returncode == 0:
+        child = json.loads(proc.stdout.strip().splitlines()[-1])
+        figures.update({f"blas1_{k}": v for k, v in child.items() if k != "repeats"})
+    else:
+        figures["blas1_error"] = proc.stderr.strip().splitlines()[-1] if proc.stderr else "failed"
+    figures["target_ms"] = 50
+    return figures
+
+
+if __name__ == "__main__":
+    print(json.dumps(run(), indent=2))
