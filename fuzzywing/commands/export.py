@@ -86,7 +86,8 @@ def run(args: argparse.Namespace) -> int:
     if args.refinement is not None:
         problem = dataclasses.replace(problem, options={**problem.options,
                                                         "refinement": int(args.refinement)})
-    model = build_model(problem, problem.design.x0[None], problem.nominal())
+    model = build_model(problem, problem.design.x0[None],
+                        {k: np.asarray(v) for k, v in problem.nominal().items()})
     data = mesh_and_modes(model, args.modes)
     out = meshio.Mesh(data["points"], data["cells"], point_data=data["point_data"],
                       cell_data=data["cell_data"], field_data={"omega": data["omega"]})

@@ -42,7 +42,11 @@ def _model(problem: Problem, refinement: int | None) -> StructuralModel:
     if refinement is not None:
         problem = dataclasses.replace(problem, options={**problem.options,
                                                         "refinement": int(refinement)})
-    return build_model(problem, problem.design.x0[None], problem.nominal())
+    return build_model(problem, problem.design.x0[None], _params(problem))
+
+
+def _params(problem: Problem) -> dict[str, np.ndarray]:
+    return {k: np.asarray(v) for k, v in problem.nominal().items()}
 
 
 def _unit(problem: Problem) -> tuple[float, str]:
@@ -70,7 +74,8 @@ def plot_planform(problem: Problem, model: StructuralModel, path: Path) -> Path:
             segs = mesh.webs[mesh.web_is_spar == kind]
             lines = np.stack([np.stack([y[segs[:, 0]], x[segs[:, 0]]], 1),
                               np.stack([y[segs[:, 1]], x[segs[:, 1]]], 1)], axis=1)
-            ax.add_collection(LineCollection(lines, colors=colour, linewidths=1.6, label=label))
+            ax.add_collection(LineCollection(list(lines), colors=colour, linewidths=1.6,
+                                             label=label))
         for r in range(mesh.layout.n_regions):
             sel = mesh.tri_region == r
             cy = (mesh.y[mesh.triangles[sel]].mean() / scale)

@@ -242,8 +242,8 @@ def layout_from_problem(problem: Any, params: Mapping[str, Any] | None = None) -
     try:
         pf = Planform(values["leading_edge_y"], values["leading_edge_x"],
                       values["trailing_edge_y"], values["trailing_edge_x"])
-        extra = {k: values[k] for k in ("engine_span_fraction", "engine_chord_fraction",
-                                        "thickness_ratio") if k in values}
+        extra: dict[str, Any] = {k: values[k] for k in (
+            "engine_span_fraction", "engine_chord_fraction", "thickness_ratio") if k in values}
         extra["fuel_distribution"] = str(problem.options.get("fuel_distribution", "area"))
         layout = Layout(pf, values["spar_fractions"], values["rib_fractions"],
                         values["skin_region_fractions"], values["depth_ratio"], **extra)

@@ -164,6 +164,7 @@ class FEWing(StructuralModel):
         m = self.mesh
         lay = m.layout
         pf = lay.planform
+        tau = float(lay.thickness_ratio if lay.thickness_ratio is not None else lay.depth_ratio)
         cy = pf.chord(A.centroid_y)
         xi = (A.centroid_x - pf.x_le(A.centroid_y)) / cy
         P = A.centroid_x.size
@@ -173,7 +174,7 @@ class FEWing(StructuralModel):
 
         self.surface = AeroSurface(
             x=tile(A.centroid_x), y=tile(A.centroid_y), area=tile(A.tri_area),
-            thickness_slope=tile(2.0 * lay.thickness_ratio * (1.0 - 2.0 * xi)), chord=tile(cy),
+            thickness_slope=tile(2.0 * tau * (1.0 - 2.0 * xi)), chord=tile(cy),
             pitch_axis_x=np.full(B, 0.5 * float(pf.chord(0.0))))
         # tip: the trailing-edge corner of the tip rib (aft and outboard: for this swept wing the
         # point of largest bending deflection)

@@ -9,7 +9,7 @@ import fuzzywing
 from fuzzywing.structure.fem import Layout, Planform
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def example2():
     return fuzzywing.load_problem("example2")
 
@@ -21,11 +21,6 @@ def box_layout(semispan: float = 20.0, chord: float = 2.0, depth_ratio: float = 
                   [0.0, 0.5, 1.0], np.linspace(0.0, 1.0, n_ribs), [0.0, 1.0], depth_ratio)
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def box():
     return box_layout()
-
-
-@pytest.fixture(scope="session")
-def make_box():
-    return box_layout
