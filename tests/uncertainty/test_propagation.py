@@ -239,3 +239,26 @@ def test_truncation_can_lose_enclosure():
     assert not t1["u1"].contains(exact) and float(t1["u1"].lo) > float(exact.lo)
     assert t2["u1"].contains(exact)
     assert t1.kind is BoundKind.ESTIMATE
+
+
+@pytest.mark.parametrize("method", sorted(set(POINT_METHODS) | {"sampling"}))
+def test_reported_cost_is_the_number_of_model_evaluations(method):
+    from uncertainty import Evaluator, TriangularFuzzy
+    from uncertainty.modes import FuzzyAlphaCut as Mode
+
+    calls = []
+
+    def counting(d):
+        calls.append(len(d["x1"]))
+        return sine_product(d)
+
+    inputs = {"x1": TriangularFuzzy(0.0, 1.0, 3.0), "x2": TriangularFuzzy(1.0, 1.5, 2.0)}
+    res = propagate(counting, inputs, Mode(levels=3, method=method))
+    assert res.nfev == sum(calls)
+    assert all(r.nfev >= 0 for r in res.results)
+    ev = Evaluator(sine_product, ["x1", "x2"])
+    from uncertainty.propagation import Box, get_method
+
+    box = Box(("x1", "x2"), np.array([0.0, 1.0]), np.array([3.0, 2.0]))
+    out = get_method(method)(ev, [box])
+    assert out[0].nfev == ev.nfev

@@ -144,15 +144,20 @@ def optimization(
     prev_hi: NDArray | None = None
     prev_pmin: NDArray | None = None
     prev_pmax: NDArray | None = None
+    probe_nfev = 0
     if warm is not None:
-        evaluator.matrix(boxes[-1].mid[None, :])  # learn the output layout
+        if not evaluator.output_shapes:
+            before = evaluator.nfev
+            evaluator.matrix(boxes[-1].mid[None, :])  # learn the output layout
+            probe_nfev = evaluator.nfev - before
         prev_pmin = flatten_points(warm["argmin"], evaluator)
         prev_pmax = flatten_points(warm["argmax"], evaluator)
     results: list[IntervalResult | None] = [None] * len(boxes)
     optimizers: set[str] = set()
     for j in reversed(range(len(boxes))):
         box = boxes[j]
-        start_nfev = evaluator.nfev
+        start_nfev = evaluator.nfev - probe_nfev  # the probe counts with the first box
+        probe_nfev = 0
         errors: list[str] = []
         nfree = int(np.count_nonzero(box.free))
         n_screen = int(options.get("n_screen", max(8, 4 * nfree)))
