@@ -169,7 +169,7 @@ def _params(problem: Problem, params: Mapping[str, Any] | None, b: int) -> tuple
     unknown = [k for k in given if k not in problem.params]
     if unknown:
         raise UnknownNameError("parameter", unknown[0], list(problem.params))
-    quantities, _ = model_schema(problem.model)
+    quantities = model_schema(problem.model)[0] if given else {}
     out: dict[str, Any] = {}
     for key, p in problem.params.items():
         if key in given:
@@ -353,7 +353,8 @@ def analyze(problem: Problem, x: Any = None, params: Mapping[str, Any] | None = 
             out = ANALYSES[n].func(ctx)
             ctx.results.update(out)
         pieces.append(ctx.results)
-    values = {k: np.concatenate([p[k] for p in pieces], axis=0) for k in pieces[0]}
+    values = pieces[0] if len(pieces) == 1 else \
+        {k: np.concatenate([p[k] for p in pieces], axis=0) for k in pieces[0]}
     units = {}
     for n in names:
         units.update(ANALYSES[n].responses)

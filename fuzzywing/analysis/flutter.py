@@ -37,7 +37,6 @@ import scipy.optimize
 
 from fuzzywing.aero.piston import PistonMatrices, generalized_matrices
 from fuzzywing.analysis.registry import AnalysisContext, register_analysis
-from fuzzywing.atmosphere import air_data
 from fuzzywing.exceptions import DomainError
 from fuzzywing.structure.base import ModalResult, StructuralModel
 
@@ -349,18 +348,25 @@ def _first_crossing(system: AeroelasticSystem, grid: np.ndarray, method: str, wh
     kind = np.zeros(b, int)
     flo = np.full(b, np.nan)
     fhi = np.full(b, np.nan)
-    f0, d0 = _margins(system, grid[0], method)
+    g0 = int(min(grid.size, max(1, _BLOCK // b)))  # the start and as many points as fit
+    f0, d0 = _margins_block(system, grid[:g0], method)
     if which == "divergence":
         f0 = np.full_like(d0, np.inf)
-    nfev = 1
+    nfev = g0
     active = np.arange(b)
-    prev_f, prev_d = f0, d0
+    prev_f, prev_d = f0[0], d0[0]
     j = 1
+    pending: tuple[np.ndarray, np.ndarray] | None = (f0[1:], d0[1:]) if g0 > 1 else None
     while j < grid.size and active.size:
-        g = int(max(1, min(grid.size - j, _BLOCK // active.size)))
-        sub = system if active.size == b else system.take(active)
-        fl, dv = _margins_block(sub, grid[j:j + g], method)
-        nfev += g
+        if pending is not None:  # evaluated with the start point
+            fl, dv = pending
+            g = fl.shape[0]
+            pending = None
+        else:
+            g = int(max(1, min(grid.size - j, _BLOCK // active.size)))
+            sub = system if active.size == b else system.take(active)
+            fl, dv = _margins_block(sub, grid[j:j + g], method)
+            nfev += g
         if which == "divergence":
             fl = np.full_like(dv, np.inf)
         allf = np.concatenate([prev_f[None], fl], axis=0)  # (g + 1, A)
@@ -522,7 +528,7 @@ def track_modes(system: AeroelasticSystem, mach: np.ndarray) -> np.ndarray:
 def flutter_analysis(ctx: AnalysisContext) -> dict[str, np.ndarray]:
     """Flutter Mach number at the flight altitude of ``[flight]``."""
     opts = ctx.options
-    air = air_data(ctx.params)
+    air = ctx.air()
     n = int(opts.get("flutter_modes", 4))
     system = AeroelasticSystem.from_model(ctx.model, ctx.modes(n), air.density,
                                           air.speed_of_sound,

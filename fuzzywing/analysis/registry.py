@@ -27,6 +27,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from fuzzywing.atmosphere import AirData, air_data
 from fuzzywing.exceptions import UnknownNameError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -98,8 +99,17 @@ class AnalysisContext:
     def modes(self, n: int) -> ModalResult:
         """Return the ``n`` lowest modes of :attr:`model` (computed once per context)."""
         if self._modal is None or self._modal.n_modes < n:
-            self._modal = self.model.modes(n)
+            # compute at least the flutter modes at once: every core analysis needs them
+            want = max(n, int(self.options.get("flutter_modes", 0)))
+            self._modal = self.model.modes(min(want, self.model.n_dof))
         return self._modal.truncate(n)
+
+    def air(self, section: str = "flight") -> AirData:
+        """Air data of ``[section]`` (:func:`fuzzywing.atmosphere.air_data`), made once."""
+        key = f"air:{section}"
+        if key not in self.store:
+            self.store[key] = air_data(self.params, section)
+        return self.store[key]
 
 
 AnalysisFunc = Callable[[AnalysisContext], dict[str, np.ndarray]]

@@ -25,7 +25,6 @@ import numpy as np
 
 from fuzzywing.aero.piston import steady_force_coefficients
 from fuzzywing.analysis.registry import AnalysisContext, register_analysis
-from fuzzywing.atmosphere import air_data
 from fuzzywing.exceptions import UnknownNameError
 from fuzzywing.structure.base import StructuralModel
 from fuzzywing.units import G0
@@ -224,7 +223,7 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
                                       "stress_steady": "Pa", "trim_converged": "dimensionless"})
 def trim_analysis(ctx: AnalysisContext) -> dict[str, np.ndarray]:
     """Trim the half wing in the pull-up of ``[flight]``."""
-    air = air_data(ctx.params)
+    air = ctx.air()
     opts = ctx.options
     n = load_factor(ctx.params, opts)
     relief = bool(opts.get("trim_inertia_relief", False))
