@@ -70,15 +70,27 @@ def chunk_slices(n: int, chunk_size: int | None) -> list[slice]:
     return [slice(i, min(i + size, n)) for i in range(0, n, size)] or [slice(0, 0)]
 
 
+class _Shared:
+    """Arguments common to every task, shipped to a Dask cluster once (see :func:`run_tasks`)."""
+
+    def __init__(self, args: tuple[Any, ...]) -> None:
+        self.args = args
+
+
+def _call_shared(fn: Callable[..., Any], shared: _Shared, *args: Any) -> Any:
+    return fn(*shared.args, *args)
+
+
 def run_tasks(
     fn: Callable[..., Any],
     tasks: Sequence[tuple[Any, ...]],
     executor: Any = None,
     *,
+    shared: tuple[Any, ...] = (),
     progress: bool | None = None,
     desc: str = "chunks",
 ) -> list[Any]:
-    """Run ``fn(*task)`` for every task and return the results in task order.
+    """Run ``fn(*shared, *task)`` for every task and return the results in task order.
 
     Parameters
     ----------
@@ -88,6 +100,9 @@ def run_tasks(
         Positional arguments, one tuple per call.
     executor : Executor, Dask Client or None
         Where to run; None runs serially in the calling thread.
+    shared : tuple
+        Leading arguments common to all tasks (typically the model). On a Dask cluster they are
+        scattered to the workers once instead of being pickled with every task.
     progress : bool or None
         Show a tqdm progress bar: True always, False never, None only on a terminal and only
         for more than one task.
@@ -107,10 +122,15 @@ def run_tasks(
         if ex is None:
             out = []
             for t in tasks:
-                out.append(fn(*t))
+                out.append(fn(*shared, *t))
                 bar.update(1)
             return out
-        futures = [ex.submit(fn, *t) for t in tasks]
+        client = getattr(ex, "_client", None)  # dask.distributed's ClientExecutor keeps it
+        if shared and len(tasks) > 1 and callable(getattr(client, "scatter", None)):
+            handle = client.scatter(_Shared(shared), broadcast=True, hash=False)
+            futures = [ex.submit(_call_shared, fn, handle, *t) for t in tasks]
+        else:
+            futures = [ex.submit(fn, *shared, *t) for t in tasks]
         results = []
         for f in futures:
             results.append(f.result())

@@ -130,8 +130,9 @@ class Evaluator:
             slices = chunk_slices(k, size)
             parts = run_tasks(
                 _call_model,
-                [(model, self.names, self.constants, X[s]) for s in slices],
+                [(X[s],) for s in slices],
                 self.executor,
+                shared=(model, self.names, self.constants),
                 progress=self.progress,
                 desc="model",
             )

@@ -208,8 +208,10 @@ def run_montecarlo(
     X = to_inputs(U, dists, chol)
     size = default_chunk_size(n, executor, chunk_size)
     slices = chunk_slices(n, n if size is None else size)
-    tasks = [(model, names, constants, X[s]) for s in slices]
-    parts = run_tasks(_call_model, tasks, executor, progress=progress, desc="Monte Carlo")
+    parts = run_tasks(
+        _call_model, [(X[s],) for s in slices], executor, shared=(model, names, constants),
+        progress=progress, desc="Monte Carlo",
+    )
     outputs = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
     in_dict = {nm: X[:, i] for i, nm in enumerate(names)}
     for nm, v in constants.items():

@@ -58,6 +58,10 @@ def test_chunking_and_executor_helpers():
     assert run_tasks(pow, [(2, 3), (3, 2)], None, progress=False) == [8, 9]
     # progress bar on: same results, and it can be switched off
     assert run_tasks(pow, [(2, 3), (3, 2)], None, progress=True) == [8, 9]
+    # shared leading arguments
+    assert run_tasks(pow, [(3,), (2,)], None, shared=(2,), progress=False) == [8, 4]
+    with ThreadPoolExecutor(2) as ex:
+        assert run_tasks(pow, [(3,), (2,)], ex, shared=(2,), progress=False) == [8, 4]
 
 
 def test_dask_local_cluster_matches_serial():
