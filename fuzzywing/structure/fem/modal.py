@@ -24,10 +24,21 @@ import scipy.sparse.linalg as spla
 
 from fuzzywing.exceptions import DomainError
 
-__all__ = ["DENSE_LIMIT", "Serep", "choose_masters", "eigen", "serep"]
+__all__ = ["DENSE_LIMIT", "Serep", "choose_masters", "eigen", "factorize", "serep"]
 
 #: Below this DOF count the dense solver is faster than shift-invert Lanczos.
 DENSE_LIMIT = 300
+
+
+def factorize(K: sp.spmatrix) -> spla.SuperLU:
+    """Sparse LU of a symmetric positive definite ``K`` without pivoting.
+
+    A symmetric fill-reducing ordering (minimum degree on ``K^T + K``) and diagonal pivots
+    (``SymmetricMode``, pivot threshold 0) are valid for SPD matrices and give about half the fill
+    and a third of the solve time of SuperLU's default (COLAMD, partial pivoting) on the wing.
+    """
+    return spla.splu(sp.csc_matrix(K), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                     options={"SymmetricMode": True})
 
 
 def eigen(K: sp.spmatrix, M: sp.spmatrix, n: int, lu: spla.SuperLU | None = None
@@ -58,7 +69,7 @@ def eigen(K: sp.spmatrix, M: sp.spmatrix, n: int, lu: spla.SuperLU | None = None
         lam, phi = sla.eigh(K.toarray(), M.toarray(), subset_by_index=[0, n - 1])
     else:
         if lu is None:
-            lu = spla.splu(sp.csc_matrix(K))
+            lu = factorize(K)
         op = spla.LinearOperator(K.shape, matvec=lu.solve, dtype=float)
         lam, phi = spla.eigsh(K, k=n, M=M, sigma=0.0, which="LM", OPinv=op,
                               ncv=min(size - 1, max(2 * n + 1, 20)), tol=1e-12)

@@ -34,7 +34,7 @@ from fuzzywing.structure.fem.assembly import Assembly, assemble
 from fuzzywing.structure.fem.elements import principal_max
 from fuzzywing.structure.fem.geometry import Layout, Planform
 from fuzzywing.structure.fem.mesh import DOF_W, DOF_WMID, generate_mesh
-from fuzzywing.structure.fem.modal import Serep, choose_masters, eigen, serep
+from fuzzywing.structure.fem.modal import Serep, choose_masters, eigen, factorize, serep
 from fuzzywing.units import G0
 
 __all__ = ["FEWing", "cached_assembly"]
@@ -205,7 +205,7 @@ class FEWing(StructuralModel):
     def _factor(self, b: int) -> spla.SuperLU:
         lu = self._lu[b]
         if lu is None:
-            lu = spla.splu(sp.csc_matrix(self.stiffness_sparse(b)))
+            lu = factorize(self.stiffness_sparse(b))
             self._lu[b] = lu
         return lu
 
