@@ -128,6 +128,19 @@ def test_nan_during_line_search_backtracks():
     np.testing.assert_allclose(res.x, [5.0, 1.0], atol=1e-6)
 
 
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")
+def test_nan_constraint_during_line_search_backtracks():
+    # the constraint sqrt(x0) - 0.5 >= 0 is NaN for x0 < 0; the first steps from x0 = 2 head
+    # for the unconstrained minimiser (-3, 0) and land there. Optimum: x0 = 0.25 (active).
+    cons = {"type": "ineq", "fun": lambda x: np.sqrt(x[0]) - 0.5}
+    res = optim.minimize(lambda x: (x[0] + 3) ** 2 + x[1] ** 2, [2.0, 1.0], constraints=cons)
+    assert res.success, res.message
+    assert min(h["step_length"] for h in res.history[1:]) < 1.0  # it did step back
+    # f* = 3.25^2; x to the accuracy the stationarity tolerance (1e-5 scaled) implies
+    assert res.fun == pytest.approx(3.25**2, rel=1e-9)
+    np.testing.assert_allclose(res.x, [0.25, 0.0], atol=2e-5)
+
+
 def test_analytic_jacobians_and_multipliers():
     # min x0 + x1 s.t. x0^2 + x1^2 = 2: x* = (-1, -1), lambda = -1/2 (grad f = lambda grad c)
     cons = {"type": "eq", "fun": lambda x: x @ x - 2, "jac": lambda x: 2 * x}
