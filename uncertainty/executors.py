@@ -125,7 +125,7 @@ def run_tasks(
                 out.append(fn(*shared, *t))
                 bar.update(1)
             return out
-        client = getattr(ex, "_client", None)  # dask.distributed's ClientExecutor keeps it
+        client: Any = getattr(ex, "_client", None)  # dask.distributed's ClientExecutor keeps it
         if shared and len(tasks) > 1 and callable(getattr(client, "scatter", None)):
             handle = client.scatter(_Shared(shared), broadcast=True, hash=False)
             futures = [ex.submit(_call_shared, fn, handle, *t) for t in tasks]
