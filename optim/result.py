@@ -27,6 +27,15 @@ class OptimResult(OptimizeResult):
     ``"lower"``/``"upper"`` for the bounds, and ``"constraints"``: one array per user constraint
     object), ``kkt`` (final scaled stationarity and complementarity), ``method``, ``qp_solver``
     and ``history``: a list with one dict per iteration.
+
+    History columns of ``"sqp"``: ``nit``, ``fun``, ``maxcv`` (largest violation),
+    ``stationarity`` and ``complementarity`` (scaled KKT residuals at that iterate, with the
+    multipliers of the QP solved there), ``step_length`` (line-search step that led to the
+    iterate), ``step_norm`` (max-norm of the QP step taken from it), ``merit`` (l1 merit value),
+    ``qp_status``, ``qp_solver``, ``qp_log`` (every QP attempt), ``elastic``, ``soc`` (whether a
+    second-order correction was accepted) and ``nfev``. Of ``"penalty"``: ``nit``, ``fun``,
+    ``maxcv``, ``penalty`` (r), ``eps`` (interior transition), ``inner_nit``,
+    ``inner_success``, ``inner_message``, ``nfev``.
     """
 
     def history_frame(self) -> Any:
