@@ -352,3 +352,19 @@ def test_interval_exponents_and_constructors():
     assert "Interval(1.0, 2.0)" == repr(x)
     with pytest.raises(IntervalError, match="radius"):
         Interval.from_mid_rad(1.0, -1.0)
+
+
+def test_remaining_queries():
+    x = Interval([-3.0, 1.0], [2.0, 1.0])
+    np.testing.assert_array_equal(x.mag, [3.0, 1.0])
+    np.testing.assert_array_equal(x.is_degenerate(), [False, True])
+    assert list(x.overlaps(Interval(2.0, 5.0))) == [True, False]
+    assert list(x.equals(Interval([-3.0, 1.0], [2.0, 1.0]))) == [True, True]
+    assert x.broadcast_to((3, 2)).shape == (3, 2)
+    assert list(x.possibly_le(1.0)) == [True, True] and list(x.certainly_le(1.0)) == [False, True]
+    assert list(x.possibly_ge(2.0)) == [True, False] and list(x.certainly_gt(-5.0)) == [True, True]
+    assert len(x) == 2 and [str(v) for v in x] == ["[-3, 2]", "[1, 1]"]
+    with pytest.raises(TypeError):
+        len(Interval(1.0))
+    with pytest.raises(TypeError):
+        np.arcsin(Interval(0.0, 0.5))  # not implemented for intervals: numpy says so
