@@ -52,7 +52,6 @@ from fuzzywing.analysis._dynamics import (
     batch_size,
     half_airplane_mass,
     linear_recursion,
-    max_stress,
     modal_basis,
     modal_data,
     stress_history,
@@ -82,6 +81,8 @@ _PGS_SWEEPS = 50
 _PGS_TOL = 1e-6
 #: Time samples per stress evaluation (bounds the work array of the structural model's stress).
 _STRESS_CHUNK = 2000
+#: Candidate times per sample of the memory-bounded maximum-stress search (grown x4 if short).
+_LEAN_CANDIDATES = 128
 
 
 @dataclass(frozen=True)
@@ -122,9 +123,12 @@ class TaxiResult:
     modal : ndarray, shape (B, N, k)
         Wing modal coordinates [kg^(1/2) m].
     stress : ndarray, shape (B, k), or None
-        Stress magnitude of the wing's elastic increment [Pa] (``None`` when not kept).
+        Stress magnitude of the wing's elastic increment [Pa]. Without ``keep_stress`` every
+        history field (``runway`` to ``stress``) is ``None``.
     max_stress : ndarray, shape (B,)
         Maximum over time [Pa] (the taxi stress of Eq. (7)).
+    max_tire_force : ndarray, shape (B, 2)
+        Largest tire force of the main and nose gear [N].
     locked : ndarray of bool, shape (B,)
         The oleos stayed locked and both tires on the ground (the fast linear path was exact).
     nit : int
@@ -137,14 +141,15 @@ class TaxiResult:
     """
 
     t: np.ndarray
-    runway: np.ndarray
-    tire_force: np.ndarray
-    oleo_force: np.ndarray
-    heave: np.ndarray
-    pitch: np.ndarray
-    modal: np.ndarray
+    runway: np.ndarray | None
+    tire_force: np.ndarray | None
+    oleo_force: np.ndarray | None
+    heave: np.ndarray | None
+    pitch: np.ndarray | None
+    modal: np.ndarray | None
     stress: np.ndarray | None
     max_stress: np.ndarray
+    max_tire_force: np.ndarray
     locked: np.ndarray
     nit: int
     success: bool
@@ -241,9 +246,10 @@ def taxi_response(
         the samples where it is not admissible; ``"linear"``: the locked solution only (ignores
         friction limits and lift-off); ``"stepwise"``: the nonlinear integration for every sample.
     keep_stress : bool
-        Return the stress history; if false only its maximum is computed (by the exact bounded
-        search of :func:`~fuzzywing.analysis._dynamics.max_stress`, much cheaper) and
-        ``stress`` is ``None``.
+        Return the time histories. If false, samples are simulated one at a time and only the
+        candidate times of an exact bounded search for the maximum stress are kept (see
+        :func:`~fuzzywing.analysis._dynamics.max_stress`): the memory no longer grows with the
+        batch times the number of steps, and the histories are ``None``.
 
     Returns
     -------
@@ -332,65 +338,113 @@ def taxi_response(
         raise DomainError(f"duration must be > 0, got {dur:g}", quantity="duration")
     k_steps = int(math.ceil(dur / h - 1e-9))
     t = h * np.arange(k_steps + 1)
-    x_nose = v[:, None] * t[None, :]
-    r = np.stack([np.asarray(profile(x_nose - dist[:, None]), dtype=float),
-                  np.asarray(profile(x_nose), dtype=float)], axis=1)  # (B, 2, k)
-    if r.shape != (b, 2, t.size) or not np.all(np.isfinite(r)):
-        raise DomainError("the runway profile must return finite elevations of the shape of x",
-                          quantity="runway profile")
+
+    def runway(sl: slice) -> np.ndarray:
+        x_nose = v[sl, None] * t[None, :]
+        rr = np.stack([np.asarray(profile(x_nose - dist[sl, None]), dtype=float),
+                       np.asarray(profile(x_nose), dtype=float)], axis=1)  # (b', 2, k)
+        if rr.shape != (x_nose.shape[0], 2, t.size) or not np.all(np.isfinite(rr)):
+            raise DomainError("the runway profile must return finite elevations of the shape "
+                              "of x", quantity="runway profile")
+        return rr
 
     t0 = fs + mg_ * gravity  # static tire forces
-    xa = np.zeros((b, na, t.size))
-    tire = np.zeros((b, 2, t.size))
-    oleo = np.zeros((b, 2, t.size))
-    locked = np.ones(b, dtype=bool)
-    need = np.ones(b, dtype=bool) if method == "stepwise" else np.zeros(b, dtype=bool)
-    if method != "stepwise":
-        for s in range(b):
-            res = _locked_path(ma[s], ca[s], ka[s], mg_[s], kt[s], c[s], r[s], h)
-            if res is None:
-                need[s] = True
-                continue
-            xa[s], acc = res
-            ft = kt[s][:, None] * (r[s] - np.einsum("in,nk->ik", c[s], xa[s]))
-            fo = mg_[s][:, None] * np.einsum("in,nk->ik", c[s], acc) - ft
-            tire[s] = t0[s][:, None] + ft
-            oleo[s] = fo
-            ok = (np.all(np.abs(fo) <= fr[s][:, None] * (1 + _CHECK_TOL) + _CHECK_TOL)
-                  and np.all(tire[s] >= -_CHECK_TOL * t0[s][:, None]))
-            locked[s] = bool(ok)
-            if not ok and method == "auto":
-                need[s] = True
-    nit = 0
-    success = True
-    if np.any(need):
-        sel = np.flatnonzero(need)
-        xs, ts, os_, conv = _stepwise_path(ma[sel], ca[sel], ka[sel], mg_[sel], kt[sel],
-                                           fr[sel], t0[sel], c[sel], r[sel], h)
-        xa[sel], tire[sel], oleo[sel] = xs, ts, os_
+
+    def simulate(sidx: int, r_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool,
+                                                         bool, bool]:
+        """(airframe states, tire, oleo, locked, stepped, converged) of sample ``sidx``."""
+        if method != "stepwise":
+            res = _locked_path(ma[sidx], ca[sidx], ka[sidx], mg_[sidx], kt[sidx], c[sidx], r_s, h)
+            if res is not None:
+                x_s, acc = res
+                ft = kt[sidx][:, None] * (r_s - np.einsum("in,nk->ik", c[sidx], x_s))
+                fo = mg_[sidx][:, None] * np.einsum("in,nk->ik", c[sidx], acc) - ft
+                tire_s = t0[sidx][:, None] + ft
+                ok = (np.all(np.abs(fo) <= fr[sidx][:, None] * (1 + _CHECK_TOL) + _CHECK_TOL)
+                      and np.all(tire_s >= -_CHECK_TOL * t0[sidx][:, None]))
+                if ok or method == "linear":
+                    return x_s, tire_s, fo, bool(ok), False, True
+        sl = slice(sidx, sidx + 1)
+        xs, ts, os_, conv = _stepwise_path(ma[sl], ca[sl], ka[sl], mg_[sl], kt[sl], fr[sl],
+                                           t0[sl], c[sl], r_s[None], h)
         # a sample is 'locked' only if its oleos never slid and its tires never left
-        locked[sel] = np.all(np.abs(os_) < fr[sel][:, :, None] * (1 - 1e-9), axis=(1, 2)) & \
-            np.all(ts > 0.0, axis=(1, 2))
-        nit = k_steps
-        success = conv
-    q = xa[:, iq:, :]
-    sig: np.ndarray | None
-    if stress is None or n == 0:
-        sig = np.zeros((b, t.size))
-        peak = np.zeros(b)
-    elif keep_stress:
-        sig = np.concatenate([stress_history(stress, q[:, :, i:i + _STRESS_CHUNK])
-                              for i in range(0, t.size, _STRESS_CHUNK)], axis=1)
-        peak = sig.max(axis=1)
+        lk = bool(np.all(np.abs(os_[0]) < fr[sidx][:, None] * (1 - 1e-9))
+                  and np.all(ts[0] > 0.0))
+        return xs[0], ts[0], os_[0], lk, True, conv
+
+    locked = np.ones(b, dtype=bool)
+    stepped = np.zeros(b, dtype=bool)
+    success = True
+    peak_tire = np.zeros((b, 2))
+    sig: np.ndarray | None = None
+    r_all = xa = tire = oleo = None
+    if keep_stress or stress is None or n == 0:
+        r_all = runway(slice(None))
+        xa = np.zeros((b, na, t.size))
+        tire = np.zeros((b, 2, t.size))
+        oleo = np.zeros((b, 2, t.size))
+        for sidx in range(b):
+            xa[sidx], tire[sidx], oleo[sidx], locked[sidx], stepped[sidx], conv = \
+                simulate(sidx, r_all[sidx])
+            success = success and conv
+        peak_tire = tire.max(axis=2)
+        q = xa[:, iq:, :]
+        if stress is None or n == 0:
+            sig = np.zeros((b, t.size))
+            peak = np.zeros(b)
+        else:
+            sig = np.concatenate([stress_history(stress, q[:, :, i:i + _STRESS_CHUNK])
+                                  for i in range(0, t.size, _STRESS_CHUNK)], axis=1)
+            peak = sig.max(axis=1)
     else:
-        sig, peak = None, max_stress(stress, q)
+        # memory-bounded: keep only the candidate times of the exact bounded search per sample
+        per_mode = stress_history(stress, np.broadcast_to(np.eye(n), (b, n, n)).copy())
+        d = phi / om**2  # the quasi-static response to a load at the main gear
+        d = np.where(np.abs(d).sum(axis=1, keepdims=True) > 0, d, 1.0)
+        s_d = stress_history(stress, d[:, :, None])[:, 0]
+        k_cand = min(_LEAN_CANDIDATES, t.size)
+        peak = np.zeros(b)
+        todo = np.arange(b)
+        while todo.size:
+            cand = np.zeros((b, n, k_cand))
+            thresh = np.zeros(b)
+            for sidx in todo.tolist():
+                r_s = runway(slice(sidx, sidx + 1))[0]
+                x_s, tire_s, _, locked[sidx], stepped[sidx], conv = simulate(sidx, r_s)
+                success = success and conv
+                peak_tire[sidx] = tire_s.max(axis=1)
+                q_s = x_s[iq:]
+                dd = float(d[sidx] @ d[sidx])
+                a_s = (d[sidx] @ q_s) / dd
+                bound = np.minimum(per_mode[sidx] @ np.abs(q_s),
+                                   np.abs(a_s) * s_d[sidx]
+                                   + per_mode[sidx] @ np.abs(q_s - np.outer(d[sidx], a_s)))
+                if k_cand >= t.size:
+                    top = np.arange(t.size)
+                    thresh[sidx] = -np.inf
+                else:
+                    top = np.argpartition(-bound, k_cand)[:k_cand]
+                    thresh[sidx] = np.delete(bound, top).max()
+                cand[sidx] = q_s[:, top]
+            vals = stress_history(stress, cand).max(axis=1)
+            peak[todo] = vals[todo]
+            todo = todo[thresh[todo] > peak[todo] * (1.0 + 1e-12)]
+            k_cand = min(4 * k_cand, t.size)
+    nit = k_steps if np.any(stepped) else 0
+    need = stepped
     path = "stepwise" if method == "stepwise" else (
         f"linear; stepwise for {int(need.sum())} of {b}" if np.any(need) else "linear")
-    return TaxiResult(t=t, runway=r, tire_force=tire, oleo_force=oleo, heave=xa[:, 0, :],
-                      pitch=xa[:, 1, :] if pitched else np.zeros((b, t.size)), modal=q,
-                      stress=sig, max_stress=peak, locked=locked, nit=nit,
-                      success=success, message=path if success else path + "; step solve "
-                      "did not converge")
+    if xa is None:
+        return TaxiResult(t=t, runway=None, tire_force=None, oleo_force=None, heave=None,
+                          pitch=None, modal=None, stress=None, max_stress=peak,
+                          max_tire_force=peak_tire, locked=locked, nit=nit, success=success,
+                          message=path if success else path + "; step solve did not converge")
+    assert tire is not None and oleo is not None
+    return TaxiResult(t=t, runway=r_all, tire_force=tire, oleo_force=oleo, heave=xa[:, 0, :],
+                      pitch=xa[:, 1, :] if pitched else np.zeros((b, t.size)), modal=xa[:, iq:, :],
+                      stress=sig, max_stress=peak, max_tire_force=peak_tire, locked=locked,
+                      nit=nit, success=success,
+                      message=path if success else path + "; step solve did not converge")
 
 
 def _slowest_locked_frequency(ma: np.ndarray, ka: np.ndarray, mg_: np.ndarray, kt: np.ndarray,
@@ -552,15 +606,15 @@ class TaxiCase:
     ----------
     result : TaxiResult
         The time histories.
-    tip_deflection : ndarray (B, k)
-        Elastic tip deflection increment [m].
+    tip_deflection : ndarray (B, k) or None
+        Elastic tip deflection increment [m] (``None`` without the histories).
     profile : RunwayProfile
         The runway that was rolled over.
 
     """
 
     result: TaxiResult
-    tip_deflection: np.ndarray
+    tip_deflection: np.ndarray | None
     profile: Any
 
 
@@ -634,7 +688,7 @@ def taxi_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str, A
         coupling=basis.coupling, gear_shape=basis.at_station(params["landing.gear_station"]),
         damping=params["taxi.damping"], pitch_inertia=pitch, stress=basis.stress, method=method,
         keep_stress=keep_stress)
-    tip = np.einsum("bn,bnk->bk", basis.tip, res.modal)
+    tip = None if res.modal is None else np.einsum("bn,bnk->bk", basis.tip, res.modal)
     return TaxiCase(result=res, tip_deflection=tip, profile=profile)
 
 
@@ -647,5 +701,5 @@ def taxi_analysis(ctx: AnalysisContext) -> dict[str, np.ndarray]:
                          keep_stress=False)
     ctx.store["taxiing"] = case
     return {"stress_taxi": case.result.max_stress,
-            "taxi_tire_force": case.result.tire_force[:, 0, :].max(axis=1),
+            "taxi_tire_force": case.result.max_tire_force[:, 0],
             "taxi_locked": case.result.locked}

@@ -161,9 +161,9 @@ def write_plots(cases: LoadCases, folder: str | Path) -> list[Path]:
     name = cases.problem.name
     paths = []
 
-    def figure(title: str, t: np.ndarray, top: list[tuple[np.ndarray, str]], top_label: str,
+    def figure(title: str, t: np.ndarray, top: list[tuple[Any, str]], top_label: str,
                stress: np.ndarray, tip: np.ndarray, file: str,
-               extra: tuple[np.ndarray, np.ndarray, str] | None = None) -> None:
+               extra: tuple[Any, Any, str] | None = None) -> None:
         fig, axes = plt.subplots(3, 1, figsize=(8.0, 8.5), sharex=True, constrained_layout=True)
         for series, label in top:
             axes[0].plot(t, series, label=label)
@@ -193,6 +193,9 @@ def write_plots(cases: LoadCases, folder: str | Path) -> list[Path]:
     figure("landing impact", land.t[0], [(from_si(land.tire_force[0], fu), "tire")],
            f"tire force [{fu}]", land.stress[0], cases.landing.tip_deflection[0], "landing.png")
     taxi = cases.taxi.result
+    # compute_load_cases keeps the histories
+    assert taxi.stress is not None and taxi.tire_force is not None and taxi.runway is not None
+    assert cases.taxi.tip_deflection is not None
     static = taxi.tire_force[0, :, 0]
     figure(f"taxiing ({cases.problem.options.get('runway_profile', 'one_minus_cosine')} runway)",
            taxi.t, [(from_si(taxi.tire_force[0, 0] - static[0], fu),

@@ -201,3 +201,30 @@ def test_bounded_max_stress_search_is_exact():
     full = stress_history(basis.stress, q).max(axis=1)
     assert max_stress(counted, q)[0] == full[0]
     assert sum(calls) < q.shape[2]
+
+
+@pytest.mark.parametrize("candidates", [128, 2])
+def test_memory_bounded_mode_matches_the_full_histories(monkeypatch, candidates):
+    # a batch of three, one of them sliding (stepwise path): the lean maximum equals the
+    # maximum of the full stress history, also when the candidate set must grow (2 per round)
+    import fuzzywing.analysis.taxiing as taxiing
+
+    monkeypatch.setattr(taxiing, "_LEAN_CANDIDATES", candidates)
+    kw = dict(airframe_mass=8800.0,
+              main=GearData(326.0, 1.25e6, 29000.0, np.array([1e9, 500.0, 1e9])),
+              nose=GearData(80.0, 8.75e4, 1750.0, 1e9), speed=np.array([0.6096, 0.6096, 1.2]),
+              gear_distance=6.096, profile=OneMinusCosineBump(HEIGHT, LENGTH), time_step=0.004,
+              omega=[30.0, 80.0, 180.0], coupling=[20.0, 0.0, 8.0], gear_shape=[0.005, 0.0, 0.01],
+              damping=0.025, duration=12.0)
+
+    def stress(q):  # a seminorm of the modal state, like a structural model's stress
+        return np.abs(np.einsum("n,bnk->bk", np.array([1e6, -3e5, 5e6]), q)) + \
+            0.5 * np.abs(np.einsum("n,bnk->bk", np.array([2e5, 1e6, 0.0]), q))
+
+    full = taxi_response(stress=stress, keep_stress=True, **kw)
+    lean = taxi_response(stress=stress, keep_stress=False, **kw)
+    assert lean.modal is None and lean.stress is None
+    np.testing.assert_array_equal(lean.locked, full.locked)
+    assert not full.locked[1]
+    np.testing.assert_allclose(lean.max_stress, full.stress.max(axis=1), rtol=1e-12)
+    np.testing.assert_allclose(lean.max_tire_force, full.tire_force.max(axis=2), rtol=1e-12)
