@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
 import numpy as np
 import pytest
@@ -40,13 +40,15 @@ def _runs(executor):
     return out
 
 
-def test_thread_pool_matches_serial():
+def test_thread_and_process_pools_match_serial():
     serial = _runs(None)
-    for workers in (1, 3):
-        with ThreadPoolExecutor(max_workers=workers) as ex:
-            threaded = _runs(ex)
+    pools = [lambda: ThreadPoolExecutor(max_workers=1), lambda: ThreadPoolExecutor(max_workers=3),
+             lambda: ProcessPoolExecutor(max_workers=2)]
+    for make in pools:
+        with make() as ex:
+            pooled = _runs(ex)
         for key, arr in serial.items():
-            np.testing.assert_array_equal(threaded[key], arr, err_msg=key)
+            np.testing.assert_array_equal(pooled[key], arr, err_msg=f"{key} {type(ex).__name__}")
 
 
 def test_chunking_and_executor_helpers():
