@@ -248,6 +248,25 @@ class FEWing(StructuralModel):
             out[b] = self._factor(b).solve(np.ascontiguousarray(F[b]))
         return out
 
+    def solve_with_aero(self, coef: np.ndarray, F: np.ndarray) -> np.ndarray:
+        """Solve the static aeroelastic system ``K u - L^T (coef * wx(u)) = F`` directly.
+
+        ``coef`` (B, P) [N per unit slope] gives the steady point forces ``f = coef * dw/dx``
+        (the piston-theory form the trim uses) and ``L^T`` is :meth:`point_loads`. The matrix is
+        sparse (the point maps are), so this is one sparse LU per sample instead of the
+        fixed-point iteration ``u <- K^-1 (F + L^T (coef wx(u)))``, which converges only while
+        the spectral radius of ``K^-1 A`` is below one (0.59 at Table 4's initial design, 0.94 at
+        its optimum: the wing is far from divergence, but the iteration is slow there).
+        """
+        coef = np.asarray(coef, dtype=float)
+        F = np.asarray(F, dtype=float)
+        A = self.assembly
+        out = np.empty_like(F)
+        for b in range(self.batch):
+            Ka = self.stiffness_sparse(b) - A.w_points_t @ sp.diags(coef[b]) @ A.wx_points
+            out[b] = spla.splu(sp.csc_matrix(Ka)).solve(np.ascontiguousarray(F[b]))
+        return out
+
     # -- maps to the aerodynamic points --
 
     @staticmethod

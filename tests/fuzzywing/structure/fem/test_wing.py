@@ -138,3 +138,17 @@ def test_volume_fuel_distribution_option(example2):
     # the same fuel mass, moved inboard (where the box is deep): the frequencies rise
     assert b.attached_mass[0] == pytest.approx(a.attached_mass[0])
     assert b.modes(1).omega[0, 0] > a.modes(1).omega[0, 0]
+
+
+def test_direct_aeroelastic_solve_satisfies_the_coupled_equations(wing):
+    rng = np.random.default_rng(5)
+    coef = 1e5 * rng.normal(size=(1, wing.surface.n_points))
+    F = rng.normal(size=(1, wing.n_dof, 2))
+    u = wing.solve_with_aero(coef, F)
+    _, wx = wing.point_displacement(u)
+    residual = wing.stiffness_sparse() @ u[0] - wing.point_loads(coef[:, :, None] * wx)[0] - F[0]
+    assert np.abs(residual).max() < 1e-8 * np.abs(F).max()
+    # and with no aerodynamics it is the static solve (two different LU factorizations of a
+    # stiffness matrix of condition ~1e8: agreement to ~1e-8 of the largest displacement)
+    u0, u1 = wing.solve_with_aero(0 * coef, F), wing.static_solve(F)
+    assert np.abs(u0 - u1).max() < 1e-6 * np.abs(u1).max()
