@@ -152,3 +152,27 @@ def test_direct_aeroelastic_solve_satisfies_the_coupled_equations(wing):
     # stiffness matrix of condition ~1e8: agreement to ~1e-8 of the largest displacement)
     u0, u1 = wing.solve_with_aero(0 * coef, F), wing.static_solve(F)
     assert np.abs(u0 - u1).max() < 1e-6 * np.abs(u1).max()
+
+
+def test_trim_by_the_direct_solve_matches_the_shared_trim(example2, wing):
+    # the shared trim (fixed-point iteration at the initial design) against the same trim built
+    # on solve_with_aero: root angle from the lift balance of the unit-angle state
+    from fuzzywing.aero.piston import steady_force_coefficients
+    from fuzzywing.analysis import trim as tr
+    from fuzzywing.atmosphere import air_data
+
+    params = {k: np.atleast_1d(v) if np.ndim(v) == 0 else v for k, v in example2.nominal().items()}
+    air = air_data(params)
+    lift = tr.required_lift(wing, params, example2.options)
+    ref = tr.trim(wing, lift, air.density, air.speed_of_sound, air.mach, order=2,
+                  gamma=air.gamma, method="iterate")
+    assert ref.converged[0]
+    c = steady_force_coefficients(wing.surface, air.mach, air.density, air.speed_of_sound, 2,
+                                  air.gamma)
+    f_alpha = -c[:, :, None]  # unit nose-up root angle: dw/dx = -1
+    u = wing.solve_with_aero(c, wing.point_loads(f_alpha))
+    _, wx = wing.point_displacement(u)
+    alpha = lift / (f_alpha.sum() + (c[:, :, None] * wx).sum())
+    assert alpha[0] == pytest.approx(ref.root_aoa[0], rel=1e-8)
+    assert (wing.tip_vector @ (alpha[0] * u[0]))[0, 0] == pytest.approx(ref.tip_deflection[0],
+                                                                       rel=1e-7)
