@@ -275,9 +275,10 @@ def _margins(system: AeroelasticSystem, mach: np.ndarray | float, method: str
              ) -> tuple[np.ndarray, np.ndarray]:
     """Flutter and divergence margins (B,): both > 0 while stable (near the start path)."""
     a = system._scaled(system._state_poly, mach)  # type: ignore[attr-defined]
-    div = np.linalg.det(system._scaled(system._stiff_poly, mach))  # type: ignore[attr-defined]
     if method == "hurwitz":
-        return _hurwitz_last(_charpoly(a)), div
+        c = _charpoly(a)
+        return _hurwitz_last(c), c[:, -1]  # p(0) = det(-A) = det K (scaled)
+    div = np.linalg.det(system._scaled(system._stiff_poly, mach))  # type: ignore[attr-defined]
     if method == "eig":
         return -np.linalg.eigvals(a).real.max(axis=1), div
     raise DomainError(f"unknown flutter method {method!r}; available: eig, hurwitz",
@@ -459,19 +460,76 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
     idx = np.flatnonzero(found)
     if idx.size:
         sub = system.take(idx)
-        lam, vec = np.linalg.eig(sub.state_matrix(mach[idx]))
-        crit = lam.real.argmax(axis=1)
-        lc = np.take_along_axis(lam, crit[:, None], axis=1)[:, 0]
-        vc = np.take_along_axis(vec, crit[:, None, None], axis=2)[:, :n, 0]
+        lc = _critical_root(sub, mach[idx], kind[idx])
         # a real critical root is divergence (the eigenvalue margin cannot tell them apart)
         real_root = np.abs(lc.imag) <= 1e-6 * sub.omega[:, 0]
         kind[idx] = np.where(real_root, DIVERGENCE, kind[idx])
-        freq[idx] = np.where(kind[idx] == DIVERGENCE, 0.0, np.abs(lc.imag))
-        amp = np.abs(vc)
+        w = np.where(kind[idx] == DIVERGENCE, 0.0, np.abs(lc.imag))
+        freq[idx] = w
+        amp = np.abs(_null_vector(sub, mach[idx], w))
         amp /= amp.max(axis=1, keepdims=True)
         part[idx] = amp
         modes[idx] = np.sort(np.argsort(-amp, axis=1)[:, :2], axis=1) if n > 1 else 0
     return FlutterResult(mach, freq, found, kind, modes, part, unstable0, nfev, float(mach_max))
+
+
+def _critical_root(system: AeroelasticSystem, mach: np.ndarray, kind: np.ndarray
+                   ) -> np.ndarray:
+    """Eigenvalue on the imaginary axis at the crossings ``mach`` (B,) [1/s], complex.
+
+    For a Hopf crossing ``p(i w) = 0``: the even and odd parts of the characteristic polynomial
+    in ``z = w^2`` share a root; the roots of the odd part (degree n-1, a small companion
+    matrix) are tested against the even part. Samples where that fails (divergence, one mode,
+    a tolerance miss) fall back to the eigenvalues of the state matrix.
+    """
+    b, n = system.omega.shape
+    out = np.full(b, np.nan, complex)
+    todo = np.ones(b, bool)
+    if n >= 2 and b > 8:
+        scale = system.omega[:, 0]
+        c = _charpoly(system._scaled(system._state_poly, mach))  # type: ignore[attr-defined]
+        big = 2 * n
+        sign_o = (-1.0) ** np.arange(n)
+        odd = c[:, [big - (2 * j + 1) for j in range(n)]] * sign_o  # o_0 .. o_{n-1}
+        even = c[:, [big - 2 * j for j in range(n + 1)]] * (-1.0) ** np.arange(n + 1)
+        d = n - 1
+        comp = np.zeros((b, d, d))
+        comp[:, 0, :] = -odd[:, d - 1::-1] / odd[:, d:d + 1] if d > 1 else -odd[:, :1] / odd[:, 1:2]
+        if d > 1:
+            comp[:, 1:, :-1] = np.eye(d - 1)
+        z = np.linalg.eigvals(comp)  # (B, d)
+        zp = z[:, :, None] ** np.arange(n + 1)
+        resid = np.abs(np.einsum("bj,bdj->bd", even, zp)) / \
+            np.einsum("bj,bdj->bd", np.abs(even), np.abs(zp))
+        usable = (z.real > 0) & (np.abs(z.imag) <= 1e-6 * np.abs(z))
+        resid = np.where(usable, resid, np.inf)
+        pick = resid.argmin(axis=1)
+        best = resid[np.arange(b), pick]
+        ok = (best < 1e-6) & (kind == FLUTTER)
+        out[ok] = 1j * np.sqrt(z[np.arange(b), pick].real[ok]) * scale[ok]
+        todo = ~ok
+    if np.any(todo):
+        i = np.flatnonzero(todo)
+        lam = np.linalg.eigvals(system.take(i).state_matrix(mach[i]))
+        out[i] = np.take_along_axis(lam, lam.real.argmax(axis=1)[:, None], axis=1)[:, 0]
+    return out
+
+
+def _null_vector(system: AeroelasticSystem, mach: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """Modal amplitudes ``q`` (B, n) of the motion ``q e^(i w t)`` at the crossing.
+
+    Inverse iteration on ``Z = K(M) - w^2 I + i w D(M)``, singular at the crossing: one solve
+    with a generic right-hand side returns the null vector, magnified.
+    """
+    b, n = system.omega.shape
+    z = system.stiffness(mach).astype(complex)
+    z += 1j * omega[:, None, None] * system.damping(mach)
+    z[:, np.arange(n), np.arange(n)] -= (omega**2)[:, None]
+    rhs = np.broadcast_to(np.linspace(1.0, 2.0, n)[None, :, None], (b, n, 1))
+    try:
+        return np.linalg.solve(z, rhs)[:, :, 0]
+    except np.linalg.LinAlgError:  # exactly singular: the smallest right singular vector
+        return np.linalg.svd(z)[2][:, -1, :].conj()
 
 
 def divergence_mach(system: AeroelasticSystem, *, mach_min: float = 1.0,

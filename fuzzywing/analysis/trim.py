@@ -173,7 +173,7 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
     if rigid:
         u = model.static_solve(load)
     elif method == "direct":
-        _, wx_unit = model.point_displacement(np.broadcast_to(np.eye(n), (b, n, n)))
+        wx_unit = model.point_slope(np.broadcast_to(np.eye(n), (b, n, n)))
         kmat = model.stiffness_matrix() - model.point_loads(aero(wx_unit))
         sign, _ = np.linalg.slogdet(kmat)
         converged = sign > 0
@@ -183,8 +183,7 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
         converged[:] = False
         prev = None
         for nit in range(1, maxiter + 1):  # noqa: B007 - nit is reported
-            _, wx = model.point_displacement(u)
-            u_new = model.static_solve(load + model.point_loads(aero(wx)))
+            u_new = model.static_solve(load + model.point_loads(aero(model.point_slope(u))))
             step = u_new - u
             change = np.abs(step).max(axis=(1, 2))
             scale = np.abs(u_new).max(axis=(1, 2))
@@ -202,7 +201,7 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
             prev = change
             if np.all(converged | ~np.isfinite(scale)):
                 break
-    _, wx = model.point_displacement(u)
+    wx = model.point_slope(u)
     # lift of the deformation of each column, (B, 1 or 2); none on a rigid wing
     elastic = np.zeros((b, u.shape[2])) if rigid else aero(wx).sum(axis=1)
     rigid_lift = f_alpha.sum(axis=(1, 2))

@@ -19,6 +19,9 @@ Conventions
   this.
 
 Changes to this contract are additive only; each is noted here with its date.
+
+* 2026-12-14: :meth:`StructuralModel.point_slope` (optional override; the default takes the
+  slope from :meth:`StructuralModel.point_displacement`), used by the steady trim iteration.
 """
 
 from __future__ import annotations
@@ -176,6 +179,10 @@ class StructuralModel(abc.ABC):
         w, wx : numpy.ndarray, shape (B, P, k)
 
         """
+
+    def point_slope(self, u: np.ndarray) -> np.ndarray:
+        """Slope ``dw/dx`` (B, P, k) [-] at the surface points; override when cheaper."""
+        return self.point_displacement(u)[1]
 
     @abc.abstractmethod
     def point_loads(self, f: np.ndarray) -> np.ndarray:

@@ -287,6 +287,12 @@ class BeamWing(StructuralModel):
         q = CHORD_POINTS.size
         return w.reshape(bsz, s * q, k), wx.reshape(bsz, s * q, k)
 
+    def point_slope(self, u: np.ndarray) -> np.ndarray:
+        """``dw/dx = -theta`` at the points, (B, P, k), without the displacement."""
+        theta = _apply(self._ref["nt"], u[:, self._nb:])
+        q = CHORD_POINTS.size
+        return np.repeat(-theta, q, axis=1)
+
     def point_loads(self, f: np.ndarray) -> np.ndarray:
         """Transpose of the ``w`` map: point forces (B, P, k) -> DOF loads (B, n_dof, k)."""
         ref, nb = self._ref, self._nb

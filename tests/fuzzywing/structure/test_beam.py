@@ -217,3 +217,11 @@ def test_registry_builds_batched_beam(problem):
     one = build_model(problem, x[1:2], nominal(problem, 1)).modes(4)
     np.testing.assert_allclose(r.omega[1], one.omega[0])
     np.testing.assert_allclose(r.shapes[1], one.shapes[0])
+
+
+def test_point_slope_override_matches_point_displacement(problem):
+    m = beam(problem)
+    u = np.random.default_rng(4).normal(size=(2, m.n_dof, 3))
+    m2 = BeamWing(np.full(2, m.chord[0]), m.thickness[0], m.semispan[0], m.youngs_modulus[0],
+                  m.shear_modulus[0], m.density[0], m.solidity[0])
+    np.testing.assert_array_equal(m2.point_slope(u), m2.point_displacement(u)[1])
