@@ -65,7 +65,8 @@ def from_si(value: float | np.ndarray, unit: str) -> float | np.ndarray:
     """
     if unit in ("", "1", "dimensionless"):
         return value
-    return np.asarray(value) / _factor(unit) if isinstance(value, np.ndarray) else value / _factor(unit)
+    factor = _factor(unit)
+    return np.asarray(value) / factor if isinstance(value, np.ndarray) else value / factor
 
 
 def si_unit_of(unit: str) -> str:

@@ -1,0 +1,76 @@
+"""The deterministic study: maximize the flutter Mach number at the nominal data.
+
+``max M_F(x)`` subject to ``g_i(x) <= 0`` (the paper's Eqs. 1-7) and the bounds of the design
+variables, all data at their nominal values. The variables are scaled by the initial design and
+the objective by the initial flutter Mach number, so the optimizer sees quantities of order one.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from fuzzywing.kernel import analyze
+from fuzzywing.problem import Problem
+from fuzzywing.study._driver import run_optimizer
+from fuzzywing.study.model import response_outputs
+from fuzzywing.study.nlp import BatchedNLP
+from fuzzywing.study.options import StudyOptions
+from fuzzywing.study.result import StudyResult
+
+__all__ = ["constraint_names", "optimize_deterministic"]
+
+#: A constraint counts as satisfied to this relative tolerance (g_i are ratios - 1).
+FEAS_TOL = 1e-6
+
+
+def constraint_names(problem: Problem, params: Mapping[str, Any] | None = None) -> list[str]:
+    """The constraints of ``problem`` in the kernel's order."""
+    return list(analyze(problem, params=params).constraints)
+
+
+def optimize_deterministic(problem: Problem, options: StudyOptions | None = None, *,
+                           x0: np.ndarray | None = None,
+                           params: Mapping[str, Any] | None = None) -> StudyResult:
+    """Maximize the nominal flutter Mach number of ``problem``.
+
+    Parameters
+    ----------
+    problem : Problem
+        The problem.
+    options : StudyOptions, optional
+        Optimizer settings.
+    x0 : numpy.ndarray, optional
+        Start design [SI]; default the problem's initial design.
+    params : Mapping, optional
+        Parameter values [SI] overriding the nominal ones (e.g. one alpha = 1 cut).
+    """
+    opts = options or StudyOptions()
+    t0 = time.perf_counter()
+    scale = problem.design.x0
+    start = scale if x0 is None else np.asarray(x0, float)
+    names = constraint_names(problem, params)
+    m_ref = float(analyze(problem, x=start, params=params)["flutter_mach"][0]) or 1.0
+
+    def h(Z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        out = response_outputs(analyze(problem, x=Z * scale, params=params))
+        g = np.stack([out[f"g.{n}"] for n in names], axis=1)
+        return -out["flutter_mach"] / m_ref, g
+
+    nlp = BatchedNLP(h, problem.design.lower / scale, problem.design.upper / scale)
+    res, history = run_optimizer(nlp, start / scale, opts, lambda f: -f * m_ref)
+    x = np.clip(res.x * scale, problem.design.lower, problem.design.upper)
+    resp = analyze(problem, x=x, params=params)
+    outputs = response_outputs(resp)
+    constraints = {n: float(outputs[f"g.{n}"][0]) for n in names}
+    responses = {k: float(v[0]) for k, v in outputs.items() if not k.startswith("g.")}
+    return StudyResult(
+        mode="deterministic", problem=problem, x=x, objective=responses["flutter_mach"],
+        responses=responses, constraints=constraints,
+        feasible=bool(max(constraints.values(), default=0.0) <= FEAS_TOL),
+        success=bool(res.success), status=int(res.status), message=str(res.message),
+        nit=int(res.nit), nfev=nlp.n_points, njev=int(res.get("njev", 0)), history=history,
+        seconds=time.perf_counter() - t0, options=opts.to_dict())

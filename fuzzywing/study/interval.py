@@ -1,0 +1,160 @@
+"""The interval study at one alpha level: maximize the worst-case flutter Mach number.
+
+At alpha level ``a`` every uncertain quantity is replaced by its alpha-cut: the design variables
+by ``x -+ (1 - a) * tolerance`` (the tolerances of Tables 2 and 4, as triangles so that the
+alpha = 1 cut is crisp) and the uncertain parameters by the cuts of their fuzzy numbers. For a
+design ``x`` the chosen :mod:`uncertainty` propagation method bounds the flutter Mach number and
+every constraint over that box; the study maximizes the lower bound of the flutter Mach interval
+(or its midpoint, or midpoint - k radius) subject to the upper bound of every ``g_i <= 0``.
+The optimum is reported as intervals, like the paper's Tables 2 and 4, and checked by sampling
+the final box at random (:attr:`StudyResult.check`).
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+
+from fuzzywing.exceptions import FuzzyWingError
+from fuzzywing.kernel import analyze
+from fuzzywing.problem import Problem
+from fuzzywing.study._driver import run_optimizer
+from fuzzywing.study.deterministic import FEAS_TOL, constraint_names
+from fuzzywing.study.model import DESIGN_PREFIX, KernelModel, design_fuzzy, uncertain_parameters
+from fuzzywing.study.nlp import BatchedNLP
+from fuzzywing.study.options import StudyOptions
+from fuzzywing.study.result import StudyResult
+from uncertainty import Interval, propagate_interval
+
+__all__ = ["interval_responses", "optimize_interval"]
+
+
+def _box(problem: Problem, x: np.ndarray, alpha: float, keys: tuple[str, ...]
+         ) -> dict[str, Interval | float]:
+    inputs: dict[str, Interval | float] = {}
+    cuts = {**design_fuzzy(problem, x), **{k: problem.params[k].fuzzy for k in keys}}
+    for name, fz in cuts.items():
+        assert fz is not None
+        lo, hi = fz.cut(alpha)
+        inputs[name] = Interval(lo, hi) if hi > lo else float(lo)
+    return inputs
+
+
+def interval_responses(problem: Problem, x: np.ndarray, opts: StudyOptions
+                       ) -> tuple[dict[str, tuple[float, float]], int, Any]:
+    """Bounds of every output over the alpha-cut box about design ``x`` [SI].
+
+    Returns the bounds by output name, the model evaluations spent and the propagation result
+    (``None`` where the box is a point).
+    """
+    keys = uncertain_parameters(problem, opts.uncertain)
+    inputs = _box(problem, x, opts.alpha, keys)
+    model = KernelModel(problem, x)
+    if not any(isinstance(v, Interval) for v in inputs.values()):
+        out = model({k: np.array([v]) for k, v in inputs.items()})
+        return {k: (float(v[0]), float(v[0])) for k, v in out.items()}, 1, None
+    res = propagate_interval(model, inputs, method=opts.propagation, progress=False)
+    bounds = {k: (float(np.min(iv.lo)), float(np.max(iv.hi))) for k, iv in res.bounds.items()}
+    return bounds, int(res.nfev), res
+
+
+def _ordering(lo: float, hi: float, opts: StudyOptions) -> float:
+    if opts.ordering == "lower":
+        return lo
+    mid, rad = 0.5 * (lo + hi), 0.5 * (hi - lo)
+    return mid if opts.ordering == "midpoint" else mid - opts.k * rad
+
+
+def optimize_interval(problem: Problem, options: StudyOptions | None = None, *,
+                      x0: np.ndarray | None = None) -> StudyResult:
+    """Maximize the worst case of the flutter Mach number over the alpha-cut box.
+
+    Parameters
+    ----------
+    problem : Problem
+        The problem.
+    options : StudyOptions, optional
+        ``alpha``, ``propagation``, ``ordering``, ``uncertain`` and the optimizer settings.
+    x0 : numpy.ndarray, optional
+        Start design [SI]; default the initial design. A sweep warm-starts each level here.
+    """
+    opts = options or StudyOptions()
+    t0 = time.perf_counter()
+    scale = problem.design.x0
+    start = scale if x0 is None else np.asarray(x0, float)
+    names = constraint_names(problem)
+    evaluations = 0
+
+    def bounds_at(x: np.ndarray) -> dict[str, tuple[float, float]]:
+        nonlocal evaluations
+        b, n, _ = interval_responses(problem, x, opts)
+        evaluations += n
+        return b
+
+    b0 = bounds_at(start)
+    m_ref = abs(_ordering(*b0["flutter_mach"], opts)) or 1.0
+
+    def h(Z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        f = np.empty(Z.shape[0])
+        g = np.empty((Z.shape[0], len(names)))
+        for i, z in enumerate(Z):
+            b = bounds_at(z * scale)
+            f[i] = -_ordering(*b["flutter_mach"], opts) / m_ref
+            g[i] = [b[f"g.{n}"][1] for n in names]
+        return f, g
+
+    tol = problem.design.tolerance * (1.0 - opts.alpha)
+    # the box must stay inside the bounds: the design moves within the shrunk bounds
+    lower = (problem.design.lower + tol) / scale
+    upper = (problem.design.upper - tol) / scale
+    if np.any(lower > upper):
+        raise FuzzyWingError("the design tolerance is wider than the bounds of a variable")
+    nlp = BatchedNLP(h, lower, upper)
+    res, history = run_optimizer(nlp, np.clip(start / scale, lower, upper), opts,
+                                 lambda f: -f * m_ref)
+    x = np.clip(res.x * scale, lower * scale, upper * scale)
+    bounds = bounds_at(x)
+    constraints = {n: bounds[f"g.{n}"][1] for n in names}
+    responses = {k: v for k, v in bounds.items() if not k.startswith("g.")}
+    x_bounds = np.stack([x - tol, x + tol])
+    check = check_box(problem, x, opts, names)
+    return StudyResult(
+        mode="interval", problem=problem, x=x,
+        objective=_ordering(*bounds["flutter_mach"], opts), responses=responses,
+        constraints=constraints,
+        feasible=bool(max(constraints.values(), default=0.0) <= FEAS_TOL
+                      and check["violations"] == 0),
+        success=bool(res.success), status=int(res.status), message=str(res.message),
+        nit=int(res.nit), nfev=evaluations, njev=int(res.get("njev", 0)), history=history,
+        seconds=time.perf_counter() - t0, options=opts.to_dict(), x_bounds=x_bounds, check=check)
+
+
+def check_box(problem: Problem, x: np.ndarray, opts: StudyOptions, names: list[str]
+              ) -> dict[str, Any]:
+    """Independent check: ``recheck_samples`` uniform random points of the final box.
+
+    Counts the points that violate any constraint and compares the sampled flutter-Mach range
+    with the propagated bounds. The seed is derived from, but independent of, the study's.
+    """
+    keys = uncertain_parameters(problem, opts.uncertain)
+    inputs = _box(problem, x, opts.alpha, keys)
+    rng = np.random.default_rng(np.random.SeedSequence(opts.seed).spawn(2)[1])
+    n = int(opts.recheck_samples)
+    samples = {k: (rng.uniform(v.lo.item(), v.hi.item(), n) if isinstance(v, Interval)
+                   else np.full(n, v)) for k, v in inputs.items()}
+    xs = np.repeat(x[None, :], n, axis=0)
+    params = {}
+    for k, v in samples.items():
+        if k.startswith(DESIGN_PREFIX):
+            xs[:, problem.design.index(k[len(DESIGN_PREFIX):])] = v
+        else:
+            params[k] = v
+    resp = analyze(problem, x=xs, params=params)
+    g = np.stack([resp.constraints[nm] for nm in names], axis=1)
+    worst = g.max(axis=0)
+    return {"samples": n, "violations": int(np.count_nonzero(np.any(g > FEAS_TOL, axis=1))),
+            "max_g": {nm: float(w) for nm, w in zip(names, worst, strict=True)},
+            "flutter_mach_sampled": [float(resp["flutter_mach"].min()),
+                                     float(resp["flutter_mach"].max())]}

@@ -1,0 +1,115 @@
+"""The wing kernel seen as an :mod:`uncertainty` model, and the uncertain inputs of a study.
+
+:class:`KernelModel` maps a dict of input arrays (leading batch axis) -- design variables under
+``"design.<name>"`` and parameters under their dotted keys -- to a dict of output arrays: the
+flutter Mach number, every constraint ``g.<name>`` and the scalar responses of the paper's
+tables. This is the one protocol every uncertainty mode and propagation method calls.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from fuzzywing.exceptions import FuzzyWingError
+from fuzzywing.kernel import Response, analyze
+from fuzzywing.problem import FuzzySpec, Problem
+
+__all__ = ["DESIGN_PREFIX", "KernelModel", "response_outputs", "uncertain_parameters"]
+
+DESIGN_PREFIX = "design."
+
+
+def response_outputs(resp: Response) -> dict[str, np.ndarray]:
+    """Float outputs (B,) of a :class:`~fuzzywing.kernel.Response`: responses and ``g.*``."""
+    out: dict[str, np.ndarray] = {}
+    for name, value in resp.values.items():
+        v = np.asarray(value)
+        if v.dtype == bool or not np.issubdtype(v.dtype, np.floating):
+            continue
+        if v.ndim == 1:
+            out[name] = v
+        elif name == "frequencies":
+            for i in range(v.shape[1]):
+                out[f"frequency_{i + 1}"] = v[:, i]
+    for name, g in resp.constraints.items():
+        out[f"g.{name}"] = np.asarray(g, dtype=float)
+    return out
+
+
+@dataclass
+class KernelModel:
+    """``inputs -> outputs`` over :func:`fuzzywing.analyze` for one problem.
+
+    Parameters
+    ----------
+    problem : Problem
+        The problem.
+    x : numpy.ndarray, shape (n_x,), optional
+        Design used for every design variable not among the inputs [SI].
+    options : dict, optional
+        Overrides of the problem's ``[options]`` passed to the kernel.
+    """
+
+    problem: Problem
+    x: np.ndarray | None = None
+    options: Mapping[str, object] | None = None
+    n_evaluations: int = field(default=0, init=False)
+
+    def __call__(self, inputs: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """Evaluate the kernel on a batch of inputs; returns the float outputs (B,)."""
+        names = self.problem.design.names
+        base = self.problem.design.x0 if self.x is None else np.asarray(self.x, float)
+        arrays = {k: np.atleast_1d(np.asarray(v, dtype=float)) for k, v in inputs.items()}
+        sizes = {a.shape[0] for a in arrays.values()} or {1}
+        if len(sizes) != 1:
+            raise FuzzyWingError(f"inputs have different batch sizes {sorted(sizes)}")
+        b = sizes.pop()
+        x = np.repeat(base[None, :], b, axis=0)
+        params = {}
+        for key, value in arrays.items():
+            if key.startswith(DESIGN_PREFIX):
+                x[:, names.index(key[len(DESIGN_PREFIX):])] = value
+            else:
+                params[key] = value
+        self.n_evaluations += b
+        kw = {"options": dict(self.options)} if self.options else {}
+        return response_outputs(analyze(self.problem, x=x, params=params, **kw))
+
+
+def uncertain_parameters(problem: Problem, which: str | Sequence[str]) -> tuple[str, ...]:
+    """The parameter keys a study treats as uncertain.
+
+    ``"listed"``: those declared in the file's ``[uncertainty.quantities]``; ``"all"``: every
+    scalar parameter with a non-zero spread; ``"none"``; or an explicit sequence of keys.
+    """
+    if isinstance(which, str):
+        if which == "none":
+            return ()
+        if which == "listed":
+            listed = problem.raw.get("uncertainty", {}).get("quantities", {})
+            return tuple(k for k in problem.params if k in listed)
+        if which == "all":
+            return tuple(k for k, p in problem.params.items()
+                         if p.fuzzy is not None and p.fuzzy.upper > p.fuzzy.lower)
+        raise FuzzyWingError(f"uncertain={which!r}: expected 'listed', 'all', 'none' or keys")
+    unknown = [k for k in which if k not in problem.params]
+    if unknown:
+        raise FuzzyWingError(f"uncertain parameter {unknown[0]!r} is not a parameter of "
+                             f"{problem.name}")
+    return tuple(which)
+
+
+def design_fuzzy(problem: Problem, x: np.ndarray) -> dict[str, FuzzySpec]:
+    """Each design variable as a triangle ``x -+ tolerance`` about the design ``x`` [SI].
+
+    A triangle (not an interval) so that the alpha = 1 cut is the crisp design, which makes the
+    alpha = 1 level of a sweep the deterministic problem.
+    """
+    out = {}
+    for v, xi in zip(problem.design.variables, np.asarray(x, float), strict=True):
+        out[DESIGN_PREFIX + v.name] = FuzzySpec("triangular", xi - v.tolerance, xi, xi,
+                                                xi + v.tolerance)
+    return out

@@ -1,0 +1,115 @@
+"""Settings of a study: the optimizer, the uncertainty treatment and the sampling."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Any
+
+from fuzzywing.exceptions import FuzzyWingError
+
+__all__ = ["StudyOptions", "StudyOptionsError"]
+
+OPTIMIZERS = ("sqp", "penalty", "slsqp")
+ORDERINGS = ("lower", "midpoint", "midpoint_radius")
+STATISTICS = ("mean", "mean_minus_k_std")
+CHANCE = ("normal", "empirical")
+SAMPLERS = ("random", "lhs", "sobol")
+
+
+class StudyOptionsError(FuzzyWingError, ValueError):
+    """A study option is unknown or out of range."""
+
+
+@dataclass(frozen=True)
+class StudyOptions:
+    """How a study is run. Defaults reproduce the paper's setting where it gives one.
+
+    Attributes
+    ----------
+    method : {"sqp", "penalty", "slsqp"}
+        Optimizer of :func:`optim.minimize`.
+    qp_solver : str
+        QP back-end of the SQP method (``"osqp"``, ``"clarabel"``, ...).
+    maxiter : int
+        Optimizer iteration limit.
+    tol : float
+        Optimizer tolerance (scaled KKT conditions).
+    alpha : float
+        Interval study: the alpha level of the fuzzy inputs (0 = widest, 1 = crisp).
+    propagation : str
+        Interval study: name of the :mod:`uncertainty` propagation method.
+    ordering : {"lower", "midpoint", "midpoint_radius"}
+        Interval study: which number of the flutter-Mach interval is maximized (its lower bound,
+        its midpoint, or midpoint - k * radius).
+    k : float
+        The ``k`` of ``midpoint_radius`` and of ``mean_minus_k_std``.
+    uncertain : str or tuple of str
+        Uncertain parameters: ``"listed"`` (those of the file's ``[uncertainty.quantities]``),
+        ``"all"`` (every scalar parameter), ``"none"``, or a tuple of dotted keys. The design
+        variables always carry their tolerance.
+    n_samples : int
+        Probabilistic study: Monte Carlo samples inside the optimizer (common random numbers).
+    sampler : {"random", "lhs", "sobol"}
+        Probabilistic study: sampler of the inner Monte Carlo.
+    seed : int
+        Seed of every random stream of the study.
+    statistic : {"mean", "mean_minus_k_std"}
+        Probabilistic study: the statistic of the flutter Mach number that is maximized.
+    chance : {"normal", "empirical"}
+        Probabilistic study: how ``P(g <= 0) >= R`` enters the optimizer; ``"normal"`` uses
+        ``mean(g) + z_R std(g) <= 0`` (smooth under common random numbers), ``"empirical"``
+        the sample quantile.
+    reliability : float or None
+        Target ``R``; ``None`` takes the problem file's ``[uncertainty].reliability``.
+    recheck_samples : int
+        Probabilistic and interval studies: size of the independent sample of the final check.
+    """
+
+    method: str = "sqp"
+    qp_solver: str = "osqp"
+    maxiter: int = 60
+    tol: float = 1e-6
+    alpha: float = 0.0
+    propagation: str = "vertex"
+    ordering: str = "lower"
+    k: float = 1.0
+    uncertain: str | tuple[str, ...] = "listed"
+    n_samples: int = 128
+    sampler: str = "sobol"
+    seed: int = 20261214
+    statistic: str = "mean"
+    chance: str = "normal"
+    reliability: float | None = None
+    recheck_samples: int = 10_000
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        checks = [("method", OPTIMIZERS), ("ordering", ORDERINGS), ("statistic", STATISTICS),
+                  ("chance", CHANCE), ("sampler", SAMPLERS)]
+        for name, choices in checks:
+            if getattr(self, name) not in choices:
+                raise StudyOptionsError(f"option {name}={getattr(self, name)!r} is not one of "
+                                        f"{', '.join(choices)}")
+        if not 0.0 <= self.alpha <= 1.0:
+            raise StudyOptionsError(f"option alpha={self.alpha!r} must lie in [0, 1]")
+        for name in ("maxiter", "n_samples", "recheck_samples"):
+            if int(getattr(self, name)) < 1:
+                raise StudyOptionsError(f"option {name} must be a positive integer")
+        if self.tol <= 0:
+            raise StudyOptionsError("option tol must be positive")
+        if self.reliability is not None and not 0.0 < self.reliability < 1.0:
+            raise StudyOptionsError("option reliability must lie in (0, 1)")
+
+    def replace(self, **changes: Any) -> StudyOptions:
+        """A copy with ``changes`` (validated); unknown names are an error listing valid ones."""
+        names = {f.name for f in dataclasses.fields(self)}
+        bad = sorted(set(changes) - names)
+        if bad:
+            raise StudyOptionsError(f"unknown study option(s) {', '.join(bad)}; valid: "
+                                    f"{', '.join(sorted(names))}")
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain dict (recorded in every output)."""
+        return dataclasses.asdict(self)

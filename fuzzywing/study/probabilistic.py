@@ -1,0 +1,138 @@
+"""The probabilistic study: maximize a flutter-Mach statistic under chance constraints.
+
+The uncertain parameters are random with the distributions of the problem file; each design
+variable is uniform over its tolerance about the design. Inside the optimizer one fixed set of
+``n_samples`` uniforms (common random numbers) is mapped through the inverse distribution
+functions, so the estimates are smooth functions of the design. The study maximizes the mean
+(or mean - k std) of the flutter Mach number subject to ``P(g_i <= 0) >= R`` for every
+constraint, entered as ``mean(g_i) + z_R std(g_i) <= 0`` (``chance="normal"``, the usual
+second-moment surrogate; exact for a normal ``g_i``) or as the sample ``R``-quantile of
+``g_i`` (``chance="empirical"``). The optimum is re-checked with an independent random sample of
+``recheck_samples`` points: every ``P(g_i <= 0)`` with its Wilson 95 % interval.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+from scipy import stats
+
+from fuzzywing.kernel import analyze
+from fuzzywing.problem import Problem
+from fuzzywing.study._driver import run_optimizer
+from fuzzywing.study.deterministic import FEAS_TOL, constraint_names
+from fuzzywing.study.model import uncertain_parameters
+from fuzzywing.study.nlp import BatchedNLP
+from fuzzywing.study.options import StudyOptions
+from fuzzywing.study.result import StudyResult
+from uncertainty.montecarlo import draw_uniforms, wilson_interval
+
+__all__ = ["optimize_probabilistic"]
+
+
+class _Samples:
+    """Common random numbers: fixed uniforms mapped to parameters and design offsets."""
+
+    def __init__(self, problem: Problem, keys: tuple[str, ...], n: int, sampler: str,
+                 seed: Any) -> None:
+        d_x = len(problem.design)
+        u = draw_uniforms(n, d_x + len(keys), sampler=sampler, seed=seed)
+        # design variables: uniform over +- tolerance about the design
+        self.offsets = (2.0 * u[:, :d_x] - 1.0) * problem.design.tolerance
+        self.params = {}
+        for j, key in enumerate(keys):
+            dist = problem.params[key].distribution
+            assert dist is not None
+            self.params[key] = dist.frozen().ppf(u[:, d_x + j])
+        self.n = n
+
+    def evaluate(self, problem: Problem, X: np.ndarray, names: list[str]
+                 ) -> tuple[np.ndarray, np.ndarray]:
+        """Flutter Mach (D, n) and constraints (D, n, m) at designs ``X`` (D, n_x), one call."""
+        d = X.shape[0]
+        xs = (X[:, None, :] + self.offsets[None, :, :]).reshape(d * self.n, -1)
+        xs = np.clip(xs, problem.design.lower, problem.design.upper)
+        params = {k: np.tile(v, d) for k, v in self.params.items()}
+        resp = analyze(problem, x=xs, params=params)
+        m = resp["flutter_mach"].reshape(d, self.n)
+        g = np.stack([resp.constraints[nm] for nm in names], axis=1).reshape(d, self.n, -1)
+        return m, g
+
+
+def _statistic(m: np.ndarray, opts: StudyOptions) -> np.ndarray:
+    mean = m.mean(axis=-1)
+    if opts.statistic == "mean":
+        return mean
+    return mean - opts.k * m.std(axis=-1, ddof=1)
+
+
+def _chance(g: np.ndarray, opts: StudyOptions, reliability: float) -> np.ndarray:
+    """Surrogate of ``P(g <= 0) >= R`` as a value that must be <= 0; ``g`` is (D, n, m)."""
+    if opts.chance == "normal":
+        z = stats.norm.ppf(reliability)
+        return g.mean(axis=1) + z * g.std(axis=1, ddof=1)
+    return np.quantile(g, reliability, axis=1)
+
+
+def optimize_probabilistic(problem: Problem, options: StudyOptions | None = None, *,
+                           x0: np.ndarray | None = None) -> StudyResult:
+    """Maximize the mean (or mean - k std) flutter Mach number with chance constraints."""
+    opts = options or StudyOptions()
+    t0 = time.perf_counter()
+    reliability = problem.reliability if opts.reliability is None else opts.reliability
+    keys = uncertain_parameters(problem, opts.uncertain)
+    names = constraint_names(problem)
+    crn = _Samples(problem, keys, opts.n_samples, opts.sampler, opts.seed)
+    scale = problem.design.x0
+    start = scale if x0 is None else np.asarray(x0, float)
+    m0, _ = crn.evaluate(problem, start[None, :], names)
+    m_ref = abs(float(_statistic(m0, opts)[0])) or 1.0
+
+    def h(Z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        m, g = crn.evaluate(problem, Z * scale, names)
+        return -_statistic(m, opts) / m_ref, _chance(g, opts, reliability)
+
+    tol = problem.design.tolerance
+    lower = (problem.design.lower + tol) / scale
+    upper = (problem.design.upper - tol) / scale
+    nlp = BatchedNLP(h, lower, upper)
+    res, history = run_optimizer(nlp, np.clip(start / scale, lower, upper), opts,
+                                 lambda f: -f * m_ref)
+    x = np.clip(res.x * scale, lower * scale, upper * scale)
+    m, g = crn.evaluate(problem, x[None, :], names)
+    surrogate = _chance(g, opts, reliability)[0]
+    constraints = {nm: float(v) for nm, v in zip(names, surrogate, strict=True)}
+    check = recheck(problem, x, opts, names, keys, reliability)
+    responses: dict[str, Any] = {"flutter_mach": float(m.mean()),
+                                 "flutter_mach_std": float(m.std(ddof=1))}
+    feasible = bool(max(constraints.values(), default=0.0) <= FEAS_TOL
+                    and all(p["ci"][1] >= reliability for p in check["probability"].values()))
+    return StudyResult(
+        mode="probabilistic", problem=problem, x=x, objective=float(_statistic(m, opts)[0]),
+        responses=responses, constraints=constraints, feasible=feasible,
+        success=bool(res.success), status=int(res.status), message=str(res.message),
+        nit=int(res.nit), nfev=nlp.n_points * opts.n_samples + opts.n_samples,
+        njev=int(res.get("njev", 0)), history=history, seconds=time.perf_counter() - t0,
+        options={**opts.to_dict(), "reliability": reliability}, check=check)
+
+
+def recheck(problem: Problem, x: np.ndarray, opts: StudyOptions, names: list[str],
+            keys: tuple[str, ...], reliability: float) -> dict[str, Any]:
+    """Independent random sample at the optimum: ``P(g_i <= 0)`` with Wilson 95 % intervals."""
+    seed = np.random.SeedSequence(opts.seed).spawn(3)[2]  # independent of the inner sample
+    sample = _Samples(problem, keys, opts.recheck_samples, "random", seed)
+    m, g = sample.evaluate(problem, x[None, :], names)
+    n = sample.n
+    prob = {}
+    for j, nm in enumerate(names):
+        k = int(np.count_nonzero(g[0, :, j] <= 0.0))
+        lo, hi = wilson_interval(k, n, 0.95)
+        prob[nm] = {"estimate": k / n, "ci": [float(lo), float(hi)]}
+    mean = float(m.mean())
+    se = float(m.std(ddof=1) / np.sqrt(n))
+    return {"samples": n, "reliability": reliability, "probability": prob,
+            "flutter_mach_mean": mean, "flutter_mach_mean_ci": [mean - 1.96 * se,
+                                                                mean + 1.96 * se],
+            "flutter_mach_std": float(m.std(ddof=1))}
