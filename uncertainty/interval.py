@@ -141,17 +141,22 @@ def _hull4(p1: FloatArray, p2: FloatArray, p3: FloatArray, p4: FloatArray) -> Pa
     return lo, hi
 
 
-def _mul(x: Pair, y: Pair) -> Pair:
-    a, b = x
-    c, d = y
-    # The four endpoint products, two buffers reused: allocation of large arrays costs as much
-    # as the arithmetic, so this keeps it to three.
-    # 0 * inf -> NaN and overflow to inf are resolved below and in _widen
+#: Elements per block of the cache-blocked multiply: 2**15 float64 = 256 kB per buffer, so the
+#: ~20 passes of an interval multiply run in cache instead of streaming from memory.
+_BLOCK = 2**15
+
+
+def _mul_into(
+    a: FloatArray, b: FloatArray, c: FloatArray, d: FloatArray,
+    lo: FloatArray, hi: FloatArray, q: FloatArray,
+) -> None:
+    """Interval product of ``[a, b] * [c, d]`` written into ``lo``, ``hi``; ``q`` is scratch."""
+    # 0 * inf -> NaN and overflow to inf are resolved here and in _widen
     with np.errstate(invalid="ignore", over="ignore"):
-        p = np.multiply(a, c)
-        q = np.multiply(a, d)
-        lo = np.fmin(p, q)
-        hi = np.fmax(p, q, out=p)
+        np.multiply(a, c, out=hi)
+        np.multiply(a, d, out=q)
+        np.fmin(hi, q, out=lo)
+        np.fmax(hi, q, out=hi)
         # fmin/fmax skip a NaN (0*inf) when another candidate is a number, which is right:
         # whenever 0*inf appears, 0 or an infinity of the right sign is among the others.
         np.multiply(b, c, out=q)
@@ -160,7 +165,27 @@ def _mul(x: Pair, y: Pair) -> Pair:
         np.multiply(b, d, out=q)
         np.fmin(lo, q, out=lo)
         np.fmax(hi, q, out=hi)
-    return _widen(lo, hi, scratch=q)
+    _widen(lo, hi, scratch=q)
+
+
+def _mul(x: Pair, y: Pair) -> Pair:
+    a, b = x
+    c, d = y
+    shape = np.broadcast_shapes(a.shape, c.shape)
+    lo = np.empty(shape)
+    hi = np.empty(shape)
+    n = lo.size
+    if n <= _BLOCK or not (a.shape == c.shape == shape):
+        _mul_into(a, b, c, d, lo, hi, np.empty(shape))
+        return lo, hi
+    # Large arrays of one shape: work block by block with one small scratch buffer.
+    fa, fb, fc, fd = (np.ravel(v) for v in (a, b, c, d))
+    flo, fhi = lo.reshape(-1), hi.reshape(-1)
+    q = np.empty(_BLOCK)
+    for i in range(0, n, _BLOCK):
+        j = min(i + _BLOCK, n)
+        _mul_into(fa[i:j], fb[i:j], fc[i:j], fd[i:j], flo[i:j], fhi[i:j], q[: j - i])
+    return lo, hi
 
 
 def _div(x: Pair, y: Pair) -> Pair:

@@ -368,3 +368,22 @@ def test_remaining_queries():
         len(Interval(1.0))
     with pytest.raises(TypeError):
         np.arcsin(Interval(0.0, 0.5))  # not implemented for intervals: numpy says so
+
+
+def test_blocked_multiply_of_large_arrays_matches_small_path():
+    # arrays above the block size take the cache-blocked path; both paths must agree exactly
+    from uncertainty import interval as iv_mod
+
+    rng = np.random.default_rng(4)
+    n = 3 * iv_mod._BLOCK + 17
+    a = rng.normal(size=n)
+    b = a + rng.random(n)
+    c = rng.normal(size=n)
+    d = c + rng.random(n)
+    big = Interval(a, b) * Interval(c, d)
+    small = [Interval(a[i], b[i]) * Interval(c[i], d[i]) for i in (0, iv_mod._BLOCK, n - 1)]
+    for k, i in enumerate((0, iv_mod._BLOCK, n - 1)):
+        assert big.lo[i] == small[k].lo and big.hi[i] == small[k].hi
+    p = a + rng.random(n) * (b - a)
+    q = c + rng.random(n) * (d - c)
+    assert np.all(big.contains(p * q))
