@@ -517,8 +517,8 @@ class GustPSDResult:
 
     Attributes
     ----------
-    omega : ndarray (m,)
-        Frequency grid [rad/s].
+    omega : ndarray (B, m)
+        Frequency grid of each sample [rad/s].
     stress_response : ndarray (B, S, m)
         Stress per unit gust velocity at each stress point, ``H_sigma(omega)`` [Pa s/m].
     a_bar : ndarray (B,)
@@ -541,13 +541,14 @@ def frequency_grid(omega_modes: np.ndarray, omega_max: float, n_base: int = 400,
 
     ``omega_min`` (default ``1e-4`` times the lowest mode) is the first point.
     """
-    om = np.unique(np.asarray(omega_modes, float).ravel())
+    om = np.asarray(omega_modes, float).ravel()
     om = om[om > 0]
     lo = omega_min if omega_min is not None else 1e-4 * (om.min() if om.size else 1.0)
     base = np.geomspace(lo, omega_max, n_base)  # omega = 0 is singular with a free plunge
     peaks = [w * (1.0 + np.linspace(-8, 8, n_peak) * max(damping, 0.005)) for w in om]
     grid = np.concatenate([base, *peaks]) if peaks else base
-    return np.unique(grid[(grid >= 0) & (grid <= omega_max)])
+    # a fixed length for a fixed number of modes (repeated end points add nothing to the sum)
+    return np.sort(np.clip(grid, lo, omega_max))
 
 
 def psd_gust_response(model: GustModel, *, speed: float | np.ndarray, scale: float | np.ndarray,
@@ -567,9 +568,9 @@ def psd_gust_response(model: GustModel, *, speed: float | np.ndarray, scale: flo
         Design RMS gust velocity ``U_sigma`` [m/s].
     stress_coeff : ndarray (B, n) or (B, S, n)
         Signed stress per unit modal coordinate at S stress points [Pa].
-    omega : ndarray, optional
-        Frequency grid [rad/s]; default :func:`frequency_grid` to 20 times the highest mode
-        (the response falls as omega^-2 above it and the spectrum as omega^-5/3).
+    omega : ndarray (m,) or (B, m), optional
+        Frequency grid [rad/s]; default per sample :func:`frequency_grid` to 20 times the
+        highest mode (the response falls as omega^-2 above it and the spectrum as omega^-5/3).
 
     """
     b = model.a.shape[0]
@@ -583,18 +584,22 @@ def psd_gust_response(model: GustModel, *, speed: float | np.ndarray, scale: flo
     nq = nx - int(model.rigid_body)
     c = np.broadcast_to(c, (b, c.shape[1], nq))
     if omega is None:
-        lam = np.linalg.eigvals(model.a)
-        wmax = float(np.abs(lam.imag).max()) if lam.size else 1.0
-        # from well below the spectrum's corner V / (1.339 L), where it is flat
-        omega = frequency_grid(np.abs(lam.imag), max(20.0 * wmax, 1.0),
-                               omega_min=1e-3 * float(np.min(v / sc)))
-    om = np.asarray(omega, dtype=float)
-    if om.ndim != 1 or np.any(np.diff(om) <= 0) or om[0] < 0:
-        raise DomainError("omega must be an increasing grid of frequencies >= 0", quantity="omega")
+        # per sample: from well below the spectrum's corner V / (1.339 L), where it is flat,
+        # to 20 times the highest mode, dense around each mode
+        grids = np.stack([frequency_grid(model.omega[s], max(20.0 * float(model.omega[s].max()),
+                                                              1.0),
+                                         omega_min=1e-3 * float(v[s] / sc[s]))
+                          for s in range(b)])
+    else:
+        grids = np.broadcast_to(np.asarray(omega, dtype=float), (b, np.shape(omega)[-1]))
+        if np.any(np.diff(grids, axis=1) < 0) or np.any(grids[:, 0] < 0):
+            raise DomainError("omega must be an increasing grid of frequencies >= 0",
+                              quantity="omega")
     ns = model.a.shape[1]
-    hresp = np.zeros((b, c.shape[1], om.size), dtype=complex)
+    hresp = np.zeros((b, c.shape[1], grids.shape[1]), dtype=complex)
     eye = np.eye(ns)
     for s in range(b):
+        om = grids[s]
         # unit gust at the first strip: w_g,p = exp(-i omega tau_p)
         delays, weights = _delay_groups(model, s)
         phase = np.exp(-1j * np.outer(om, delays))  # (m, G)
@@ -605,12 +610,14 @@ def psd_gust_response(model: GustModel, *, speed: float | np.ndarray, scale: flo
         q = states[:, int(model.rigid_body):nx]  # (m, nq)
         hresp[s] = c[s] @ q.T
     # the band [0, omega_0] with the response and spectrum of omega_0 (both flat there)
-    om_ext = np.concatenate([[0.0], om]) if om[0] > 0 else om
-    h_ext = np.concatenate([hresp[:, :, :1], hresp], axis=2) if om[0] > 0 else hresp
-    psd = von_karman_psd(om_ext[None, :], sc[:, None], v[:, None])  # (B, m)
-    rms = spectral_rms(om_ext, h_ext, psd[:, None, :])  # (B, S)
+    om_ext = np.concatenate([np.zeros((b, 1)), grids], axis=1)
+    h_ext = np.concatenate([hresp[:, :, :1], hresp], axis=2)
+    psd = von_karman_psd(om_ext, sc[:, None], v[:, None])  # (B, m + 1)
+    integrand = np.abs(h_ext) ** 2 * psd[:, None, :]
+    rms = np.sqrt(np.trapezoid(integrand, om_ext[:, None, :], axis=-1))  # (B, S)
     a_bar = rms.max(axis=1)
-    return GustPSDResult(omega=om, stress_response=hresp, a_bar=a_bar, design_stress=us * a_bar)
+    return GustPSDResult(omega=grids, stress_response=hresp, a_bar=a_bar,
+                         design_stress=us * a_bar)
 
 
 # -- the gust case of a structural model -------------------------------------------------------

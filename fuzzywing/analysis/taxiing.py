@@ -81,8 +81,10 @@ _PGS_SWEEPS = 50
 _PGS_TOL = 1e-6
 #: Time samples per stress evaluation (bounds the work array of the structural model's stress).
 _STRESS_CHUNK = 2000
-#: Candidate times per sample of the memory-bounded maximum-stress search (grown x4 if short).
-_LEAN_CANDIDATES = 128
+#: Memory-bounded maximum-stress search: every ``_LEAN_COARSE``-th step gives a lower bound,
+#: then at most ``_LEAN_CANDIDATES`` times per sample are evaluated exactly per round.
+_LEAN_COARSE = 16
+_LEAN_CANDIDATES = 1024
 
 
 @dataclass(frozen=True)
@@ -397,39 +399,8 @@ def taxi_response(
                                   for i in range(0, t.size, _STRESS_CHUNK)], axis=1)
             peak = sig.max(axis=1)
     else:
-        # memory-bounded: keep only the candidate times of the exact bounded search per sample
-        per_mode = stress_history(stress, np.broadcast_to(np.eye(n), (b, n, n)).copy())
-        d = phi / om**2  # the quasi-static response to a load at the main gear
-        d = np.where(np.abs(d).sum(axis=1, keepdims=True) > 0, d, 1.0)
-        s_d = stress_history(stress, d[:, :, None])[:, 0]
-        k_cand = min(_LEAN_CANDIDATES, t.size)
-        peak = np.zeros(b)
-        todo = np.arange(b)
-        while todo.size:
-            cand = np.zeros((b, n, k_cand))
-            thresh = np.zeros(b)
-            for sidx in todo.tolist():
-                r_s = runway(slice(sidx, sidx + 1))[0]
-                x_s, tire_s, _, locked[sidx], stepped[sidx], conv = simulate(sidx, r_s)
-                success = success and conv
-                peak_tire[sidx] = tire_s.max(axis=1)
-                q_s = x_s[iq:]
-                dd = float(d[sidx] @ d[sidx])
-                a_s = (d[sidx] @ q_s) / dd
-                bound = np.minimum(per_mode[sidx] @ np.abs(q_s),
-                                   np.abs(a_s) * s_d[sidx]
-                                   + per_mode[sidx] @ np.abs(q_s - np.outer(d[sidx], a_s)))
-                if k_cand >= t.size:
-                    top = np.arange(t.size)
-                    thresh[sidx] = -np.inf
-                else:
-                    top = np.argpartition(-bound, k_cand)[:k_cand]
-                    thresh[sidx] = np.delete(bound, top).max()
-                cand[sidx] = q_s[:, top]
-            vals = stress_history(stress, cand).max(axis=1)
-            peak[todo] = vals[todo]
-            todo = todo[thresh[todo] > peak[todo] * (1.0 + 1e-12)]
-            k_cand = min(4 * k_cand, t.size)
+        peak, success = _lean_max_stress(simulate, runway, stress, b, n, iq, t.size, locked,
+                                         stepped, peak_tire)
     nit = k_steps if np.any(stepped) else 0
     need = stepped
     path = "stepwise" if method == "stepwise" else (
@@ -445,6 +416,62 @@ def taxi_response(
                       stress=sig, max_stress=peak, max_tire_force=peak_tire, locked=locked,
                       nit=nit, success=success,
                       message=path if success else path + "; step solve did not converge")
+
+
+def _lean_max_stress(simulate: Callable[..., tuple], runway: Callable[[slice], np.ndarray],
+                     stress: Callable[[np.ndarray], np.ndarray] | np.ndarray, b: int, n: int,
+                     iq: int, k: int, locked: np.ndarray, stepped: np.ndarray,
+                     peak_tire: np.ndarray) -> tuple[np.ndarray, bool]:
+    """Exact maximum stress over the run, keeping few times per sample (fills the flags).
+
+    Returns the maximum stress (B,) [Pa] and whether every step solve converged.
+
+    1. Every ``_LEAN_COARSE``-th step of each sample, evaluated in one batch, gives a lower
+       bound ``LB`` and a direction ``d`` (the state where it is reached, ``s(d) = LB``).
+    2. Re-simulated, each sample gets the seminorm bound
+       ``U(t) = min(sum_i |q_i| s(phi_i), |a| s(d) + sum_i |q_i - a d_i| s(phi_i))``; only times
+       with ``U > LB`` can beat it, and the highest ``_LEAN_CANDIDATES`` of them are evaluated.
+    3. A sample with candidates left over (rare) has its whole history evaluated in chunks.
+    """
+    per_mode = stress_history(stress, np.broadcast_to(np.eye(n), (b, n, n)).copy())  # (B, n)
+    coarse_idx = np.arange(0, k, _LEAN_COARSE)
+    coarse = np.zeros((b, n, coarse_idx.size))
+    converged = True
+    for sidx in range(b):
+        x_s, tire_s, _, locked[sidx], stepped[sidx], conv = simulate(sidx, runway(
+            slice(sidx, sidx + 1))[0])
+        converged = converged and conv
+        peak_tire[sidx] = tire_s.max(axis=1)
+        coarse[sidx] = x_s[iq:, coarse_idx]
+    vals = stress_history(stress, coarse)
+    lower = vals.max(axis=1)
+    d = coarse[np.arange(b), :, np.argmax(vals, axis=1)]  # (B, n)
+    cand = np.zeros((b, n, _LEAN_CANDIDATES))
+    left = np.full(b, -np.inf)
+    for sidx in range(b):
+        q_s = simulate(sidx, runway(slice(sidx, sidx + 1))[0])[0][iq:]
+        bound = per_mode[sidx] @ np.abs(q_s)
+        dd = float(d[sidx] @ d[sidx])
+        if dd > 0.0:
+            a_s = (d[sidx] @ q_s) / dd
+            bound = np.minimum(bound, np.abs(a_s) * lower[sidx]
+                               + per_mode[sidx] @ np.abs(q_s - np.outer(d[sidx], a_s)))
+        live = np.flatnonzero(bound > lower[sidx] * (1.0 + 1e-12))
+        if live.size > _LEAN_CANDIDATES:
+            order = live[np.argsort(-bound[live])]
+            live, left[sidx] = order[:_LEAN_CANDIDATES], bound[order[_LEAN_CANDIDATES]]
+        cand[sidx, :, :live.size] = q_s[:, live]
+    peak = np.maximum(lower, stress_history(stress, cand).max(axis=1))
+    rest = np.flatnonzero(left > peak * (1.0 + 1e-12))
+    if rest.size:
+        hist = {int(sidx): simulate(int(sidx), runway(slice(sidx, sidx + 1))[0])[0][iq:]
+                for sidx in rest}
+        for start in range(0, k, _LEAN_CANDIDATES):
+            chunk = np.zeros((b, n, min(_LEAN_CANDIDATES, k - start)))
+            for sidx, q_s in hist.items():
+                chunk[sidx] = q_s[:, start:start + chunk.shape[2]]
+            peak[rest] = np.maximum(peak[rest], stress_history(stress, chunk).max(axis=1)[rest])
+    return peak, converged
 
 
 def _slowest_locked_frequency(ma: np.ndarray, ka: np.ndarray, mg_: np.ndarray, kt: np.ndarray,

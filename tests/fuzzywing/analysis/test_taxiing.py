@@ -203,10 +203,10 @@ def test_bounded_max_stress_search_is_exact():
     assert sum(calls) < q.shape[2]
 
 
-@pytest.mark.parametrize("candidates", [128, 2])
+@pytest.mark.parametrize("candidates", [1024, 2])
 def test_memory_bounded_mode_matches_the_full_histories(monkeypatch, candidates):
     # a batch of three, one of them sliding (stepwise path): the lean maximum equals the
-    # maximum of the full stress history, also when the candidate set must grow (2 per round)
+    # maximum of the full stress history, also when the candidates run out (2: the fallback)
     import fuzzywing.analysis.taxiing as taxiing
 
     monkeypatch.setattr(taxiing, "_LEAN_CANDIDATES", candidates)
