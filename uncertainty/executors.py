@@ -17,11 +17,13 @@ from .exceptions import InputError
 
 __all__ = [
     "DEFAULT_CHUNK_SIZE",
+    "GROUPS_PER_WORKER",
     "TASKS_PER_BATCH",
     "chunk_slices",
     "default_chunk_size",
     "resolve_executor",
     "run_tasks",
+    "worker_count",
 ]
 
 #: Points per chunk of a serial run when the caller gives none (a progress tick each).
@@ -70,6 +72,11 @@ def chunk_slices(n: int, chunk_size: int | None) -> list[slice]:
     return [slice(i, min(i + size, n)) for i in range(0, n, size)] or [slice(0, 0)]
 
 
+#: Submitted tasks per worker thread when chunks are grouped (see :func:`run_tasks`): enough
+#: for load balancing, few enough that per-task scheduling overhead stays small.
+GROUPS_PER_WORKER = 4
+
+
 class _Shared:
     """Arguments common to every task, shipped to a Dask cluster once (see :func:`run_tasks`)."""
 
@@ -77,8 +84,21 @@ class _Shared:
         self.args = args
 
 
-def _call_shared(fn: Callable[..., Any], shared: _Shared, *args: Any) -> Any:
-    return fn(*shared.args, *args)
+def _run_group(fn: Callable[..., Any], shared: _Shared, group: Sequence[tuple[Any, ...]]) -> list:
+    """Run consecutive chunks in one submitted task (module level, so that it pickles)."""
+    return [fn(*shared.args, *t) for t in group]
+
+
+def worker_count(executor: Any) -> int | None:
+    """Worker threads behind an executor, where it says (pools, Dask); None otherwise."""
+    client: Any = getattr(executor, "_client", None)  # dask.distributed's ClientExecutor
+    if client is not None and callable(getattr(client, "nthreads", None)):
+        try:
+            return int(sum(client.nthreads().values())) or None
+        except Exception:  # noqa: BLE001 - an unreachable cluster just means "unknown"
+            return None
+    n = getattr(executor, "_max_workers", None)  # ThreadPoolExecutor, ProcessPoolExecutor
+    return n if isinstance(n, int) and n > 0 else None
 
 
 def run_tasks(
@@ -91,6 +111,11 @@ def run_tasks(
     desc: str = "chunks",
 ) -> list[Any]:
     """Run ``fn(*shared, *task)`` for every task and return the results in task order.
+
+    With an executor, consecutive tasks are grouped into about :data:`GROUPS_PER_WORKER`
+    submissions per worker thread when the executor tells its worker count, so that per-task
+    scheduling overhead (several ms on Dask) is paid per group, not per chunk. Grouping changes
+    where chunks run, never what they compute: the results do not depend on it.
 
     Parameters
     ----------
@@ -125,14 +150,17 @@ def run_tasks(
                 out.append(fn(*shared, *t))
                 bar.update(1)
             return out
-        client: Any = getattr(ex, "_client", None)  # dask.distributed's ClientExecutor keeps it
-        if shared and len(tasks) > 1 and callable(getattr(client, "scatter", None)):
-            handle = client.scatter(_Shared(shared), broadcast=True, hash=False)
-            futures = [ex.submit(_call_shared, fn, handle, *t) for t in tasks]
-        else:
-            futures = [ex.submit(fn, *shared, *t) for t in tasks]
-        results = []
-        for f in futures:
-            results.append(f.result())
-            bar.update(1)
+        workers = worker_count(ex)
+        n_groups = len(tasks) if workers is None else min(len(tasks), GROUPS_PER_WORKER * workers)
+        size = -(-len(tasks) // max(n_groups, 1))
+        groups = [list(tasks[i : i + size]) for i in range(0, len(tasks), size)]
+        handle: Any = _Shared(shared)
+        client: Any = getattr(ex, "_client", None)
+        if shared and len(groups) > 1 and callable(getattr(client, "scatter", None)):
+            handle = client.scatter(handle, broadcast=True, hash=False)
+        futures = [ex.submit(_run_group, fn, handle, g) for g in groups]
+        results: list[Any] = []
+        for f, g in zip(futures, groups, strict=True):
+            results.extend(f.result())
+            bar.update(len(g))
         return results

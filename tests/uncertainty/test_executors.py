@@ -10,7 +10,7 @@ from scipy import stats
 from uncertainty_models import cantilever
 
 from uncertainty import FuzzyAlphaCut, InputError, MonteCarlo, TriangularFuzzy, propagate
-from uncertainty.executors import chunk_slices, resolve_executor, run_tasks
+from uncertainty.executors import chunk_slices, resolve_executor, run_tasks, worker_count
 
 INPUTS = {"a": stats.norm(1.0, 0.3), "b": stats.uniform(0.0, 2.0)}
 
@@ -64,6 +64,10 @@ def test_chunking_and_executor_helpers():
     assert run_tasks(pow, [(3,), (2,)], None, shared=(2,), progress=False) == [8, 4]
     with ThreadPoolExecutor(2) as ex:
         assert run_tasks(pow, [(3,), (2,)], ex, shared=(2,), progress=False) == [8, 4]
+        assert worker_count(ex) == 2
+        # 23 tasks on 2 workers go out as 8 groups of consecutive tasks, results in order
+        assert run_tasks(pow, [(k,) for k in range(23)], ex, shared=(3,)) == [3**k for k in range(23)]
+    assert worker_count(object()) is None
 
 
 def test_dask_local_cluster_matches_serial():
