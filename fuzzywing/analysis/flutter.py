@@ -99,11 +99,14 @@ class AeroelasticSystem:
         object.__setattr__(self, "_state_poly", sp)
 
     def _scaled(self, poly: np.ndarray, mach: np.ndarray | float) -> np.ndarray:
+        # Horner's rule with elementwise products (a tensordot would start threaded BLAS)
         m = np.asarray(mach, float)
-        powers = np.arange(poly.shape[0])
-        if m.ndim == 0:
-            return np.tensordot(m**powers, poly, axes=1)
-        return np.einsum("jb,jbxy->bxy", m[None, :] ** powers[:, None], poly)
+        m = m if m.ndim == 0 else m[:, None, None]
+        out = poly[-1].copy()
+        for j in range(poly.shape[0] - 2, -1, -1):
+            out *= m
+            out += poly[j]
+        return out
 
     @classmethod
     def from_model(cls, model: StructuralModel, modal: ModalResult, rho: np.ndarray,

@@ -101,12 +101,15 @@ def _unit_beam(n_el: int, n_gauss: int) -> dict[str, np.ndarray]:
 
 
 def _apply(matrix: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """``matrix @ u[b]`` for every sample ``b`` of ``u`` (B, m, k) as one matrix product."""
-    b, m, k = u.shape
-    if b == 1:
+    """``matrix @ u[b]`` for every sample ``b`` of ``u`` (B, m, k), shape (B, r, k).
+
+    A stack of small products rather than one large GEMM: a large GEMM starts threaded BLAS,
+    which on a shared machine costs far more than it gains (measured: 10x slower per call
+    under load); the small products stay single-threaded.
+    """
+    if u.shape[0] == 1:
         return (matrix @ u[0])[None]
-    flat = u.transpose(1, 0, 2).reshape(m, b * k)
-    return (matrix @ flat).reshape(matrix.shape[0], b, k).transpose(1, 0, 2)
+    return np.matmul(matrix, u)
 
 
 def _hermite(xi: np.ndarray, h: float) -> np.ndarray:
