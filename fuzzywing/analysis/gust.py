@@ -585,11 +585,17 @@ def psd_gust_response(model: GustModel, *, speed: float | np.ndarray, scale: flo
     c = np.broadcast_to(c, (b, c.shape[1], nq))
     if omega is None:
         # per sample: from well below the spectrum's corner V / (1.339 L), where it is flat,
-        # to 20 times the highest mode, dense around each mode
-        grids = np.stack([frequency_grid(model.omega[s], max(20.0 * float(model.omega[s].max()),
-                                                              1.0),
+        # to 20 times the highest mode, dense around each natural and aeroelastic frequency
+        # (the same number of peaks for every sample, so the grids stack)
+        peaks = []
+        for s in range(b):
+            lam = np.linalg.eigvals(model.a[s])
+            peaks.append(np.unique(np.concatenate([model.omega[s], lam.imag[lam.imag > 1e-9]])))
+        width = max(pk.size for pk in peaks)
+        grids = np.stack([frequency_grid(np.pad(pk, (0, width - pk.size), mode="edge"),
+                                         max(20.0 * float(pk.max()), 1.0),
                                          omega_min=1e-3 * float(v[s] / sc[s]))
-                          for s in range(b)])
+                          for s, pk in enumerate(peaks)])
     else:
         grids = np.broadcast_to(np.asarray(omega, dtype=float), (b, np.shape(omega)[-1]))
         if np.any(np.diff(grids, axis=1) < 0) or np.any(grids[:, 0] < 0):

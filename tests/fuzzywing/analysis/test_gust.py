@@ -216,3 +216,31 @@ def test_small_matrix_exponential_matches_scipy():
     # a nilpotent (defective) matrix: exp([[0, t], [0, 0]]) = [[1, t], [0, 1]]
     np.testing.assert_allclose(expm_small(np.array([[0.0, 2.5], [0.0, 0.0]])),
                                [[1.0, 2.5], [0.0, 1.0]], atol=1e-15)
+
+
+def test_default_frequency_grid_is_converged_for_example1():
+    # the per-sample grid (log-spaced + dense near the natural and aeroelastic frequencies)
+    # against 400,000 log-spaced points
+    from fuzzywing import load_problem
+    from fuzzywing.analysis._dynamics import half_airplane_mass, modal_basis
+    from fuzzywing.kernel import _params
+    from fuzzywing.structure import build_model
+
+    prob = load_problem("example1")
+    params, _ = _params(prob, None, 1)
+    model = build_model(prob, prob.design.x0[None, :], params)
+    basis = modal_basis(model, 1)
+    surf = model.surface
+    mac = (surf.area * surf.chord).sum(axis=1) / surf.area.sum(axis=1)
+    rho, a = isa(params["gust.altitude"])
+    v = params["gust.forward_velocity"]
+    w, wx = model.point_displacement(basis.shapes)
+    gm = gust_model(density=rho, speed=v, mach=v / a, area=surf.area, x=surf.x, y=surf.y,
+                    w_shapes=w, wx_shapes=wx, omega=basis.omega, chord=mac,
+                    mass=half_airplane_mass(model, params, prob.options), coupling=basis.coupling)
+    kw = dict(speed=v, scale=params["gust.turbulence_scale"],
+              intensity=params["gust.design_intensity"],
+              stress_coeff=basis.signed_stress_coefficients())
+    default = psd_gust_response(gm, **kw)
+    fine = psd_gust_response(gm, omega=np.geomspace(1e-5, 1e4, 400_000), **kw)
+    assert default.a_bar[0] == pytest.approx(fine.a_bar[0], rel=1e-3)
