@@ -5,8 +5,8 @@ Figures (targets from the package's issue):
 - mc_overhead_s_<sampler>: wall time of a 10^5-sample Monte Carlo run of a trivial model
   (target <= 0.5 s): sampling, inverse CDFs, chunking and the result object.
 - dask_speedup: serial time over Dask (LocalCluster, 2 worker processes) time for a Monte Carlo
-  run of 100 chunks whose model spins the CPU for 10 ms per chunk (target >= 1.5); cluster
-  start excluded. The same with a model that sleeps 10 ms instead (executor overhead without
+  run of 100 chunks whose model burns 10 ms of CPU per chunk (target >= 1.5); cluster start
+  excluded. The same with a model that sleeps 10 ms instead (executor overhead without
   competition for the cores), for Dask and for a 2-thread pool.
 """
 
@@ -69,8 +69,10 @@ def _mc_figures() -> dict[str, float]:
 class _Spin:
     """A model taking a fixed time per call (one call per chunk).
 
-    ``cpu=True`` keeps one CPU busy (and holds the GIL); ``cpu=False`` sleeps, which isolates
-    the overhead of the executor machinery from competition for the two cores.
+    ``cpu=True`` burns that much CPU time of its own thread (``time.thread_time``), holding the
+    GIL: a CPU-bound model, timed in CPU seconds so that other jobs on the machine slow it down
+    as they would a real computation. ``cpu=False`` sleeps, which isolates the overhead of the
+    executor machinery from competition for the cores.
     """
 
     def __init__(self, seconds: float, cpu: bool = True) -> None:
@@ -78,12 +80,13 @@ class _Spin:
         self.cpu = cpu
 
     def __call__(self, d):
-        t0 = time.perf_counter()
-        if not self.cpu:
+        if self.cpu:
+            t0 = time.thread_time()
+            acc = 0.0
+            while time.thread_time() - t0 < self.seconds:
+                acc += 1.0
+        else:
             time.sleep(self.seconds)
-        acc = 0.0
-        while time.perf_counter() - t0 < self.seconds:
-            acc += 1.0
         return {"z": d["x"] * 1.0}
 
 
