@@ -52,6 +52,7 @@ from fuzzywing.analysis._dynamics import (
     batch_size,
     half_airplane_mass,
     linear_recursion,
+    max_stress,
     modal_basis,
     modal_data,
     stress_history,
@@ -85,6 +86,9 @@ _STRESS_CHUNK = 2000
 #: then at most ``_LEAN_CANDIDATES`` times per sample are evaluated exactly per round.
 _LEAN_COARSE = 16
 _LEAN_CANDIDATES = 1024
+#: Below this many modal-history values (B x N x steps; 40 MB) the histories are kept and
+#: searched directly (one simulation per sample instead of two).
+_LEAN_STORE = 5_000_000
 
 
 @dataclass(frozen=True)
@@ -398,6 +402,16 @@ def taxi_response(
             sig = np.concatenate([stress_history(stress, q[:, :, i:i + _STRESS_CHUNK])
                                   for i in range(0, t.size, _STRESS_CHUNK)], axis=1)
             peak = sig.max(axis=1)
+    elif b * n * t.size <= _LEAN_STORE:
+        # small enough to keep the modal histories: one simulation, bounded search on them
+        q_all = np.zeros((b, n, t.size))
+        for sidx in range(b):
+            x_s, tire_s, _, locked[sidx], stepped[sidx], conv = simulate(
+                sidx, runway(slice(sidx, sidx + 1))[0])
+            success = success and conv
+            peak_tire[sidx] = tire_s.max(axis=1)
+            q_all[sidx] = x_s[iq:]
+        peak = max_stress(stress, q_all)
     else:
         peak, success = _lean_max_stress(simulate, runway, stress, b, n, iq, t.size, locked,
                                          stepped, peak_tire)

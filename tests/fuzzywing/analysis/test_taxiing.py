@@ -203,13 +203,15 @@ def test_bounded_max_stress_search_is_exact():
     assert sum(calls) < q.shape[2]
 
 
-@pytest.mark.parametrize("candidates", [1024, 2])
-def test_memory_bounded_mode_matches_the_full_histories(monkeypatch, candidates):
+@pytest.mark.parametrize("candidates,store", [(1024, 0), (2, 0), (1024, 10**9)])
+def test_memory_bounded_mode_matches_the_full_histories(monkeypatch, candidates, store):
     # a batch of three, one of them sliding (stepwise path): the lean maximum equals the
-    # maximum of the full stress history, also when the candidates run out (2: the fallback)
+    # maximum of the full stress history: two-pass search, its fallback when the candidates
+    # run out (2), and the stored-history search of small batches
     import fuzzywing.analysis.taxiing as taxiing
 
     monkeypatch.setattr(taxiing, "_LEAN_CANDIDATES", candidates)
+    monkeypatch.setattr(taxiing, "_LEAN_STORE", store)
     kw = dict(airframe_mass=8800.0,
               main=GearData(326.0, 1.25e6, 29000.0, np.array([1e9, 500.0, 1e9])),
               nose=GearData(80.0, 8.75e4, 1750.0, 1e9), speed=np.array([0.6096, 0.6096, 1.2]),
