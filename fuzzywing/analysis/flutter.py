@@ -432,7 +432,7 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
     if method not in ("hurwitz", "eig"):
         raise DomainError(f"unknown flutter method {method!r}; available: eig, hurwitz",
                           quantity="flutter_method")
-    a0 = system.state_matrix(mach_min, system.omega[:, 0])
+    a0 = system._scaled(system._state_poly, mach_min)  # type: ignore[attr-defined]
     if b <= 8:  # a few systems: eigenvalues are cheaper than the Routh array
         unstable0 = np.linalg.eigvals(a0).real.max(axis=1) >= 0
     else:
@@ -462,42 +462,42 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
     part = np.full((b, n), np.nan)
     idx = np.flatnonzero(found)
     if idx.size:
-        sub = system.take(idx)
-        lc = _critical_root(sub, mach[idx], kind[idx])
+        sub = system if idx.size == b else system.take(idx)
+        a = sub._scaled(sub._state_poly, mach[idx])  # type: ignore[attr-defined]
+        lc = _critical_root(sub, a, kind[idx])  # in units of omega_1
         # a real critical root is divergence (the eigenvalue margin cannot tell them apart)
-        real_root = np.abs(lc.imag) <= 1e-6 * sub.omega[:, 0]
+        real_root = np.abs(lc.imag) <= 1e-6
         kind[idx] = np.where(real_root, DIVERGENCE, kind[idx])
         w = np.where(kind[idx] == DIVERGENCE, 0.0, np.abs(lc.imag))
-        freq[idx] = w
-        amp = np.abs(_null_vector(sub, mach[idx], w))
+        freq[idx] = w * sub.omega[:, 0]
+        amp = np.abs(_null_vector(a, w))
         amp /= amp.max(axis=1, keepdims=True)
         part[idx] = amp
         modes[idx] = np.sort(np.argsort(-amp, axis=1)[:, :2], axis=1) if n > 1 else 0
     return FlutterResult(mach, freq, found, kind, modes, part, unstable0, nfev, float(mach_max))
 
 
-def _critical_root(system: AeroelasticSystem, mach: np.ndarray, kind: np.ndarray
-                   ) -> np.ndarray:
-    """Eigenvalue on the imaginary axis at the crossings ``mach`` (B,) [1/s], complex.
+def _critical_root(system: AeroelasticSystem, a: np.ndarray, kind: np.ndarray) -> np.ndarray:
+    """Eigenvalue on the imaginary axis of the scaled state matrices ``a`` (B, 2n, 2n).
 
     For a Hopf crossing ``p(i w) = 0``: the even and odd parts of the characteristic polynomial
     in ``z = w^2`` share a root; the roots of the odd part (degree n-1, a small companion
     matrix) are tested against the even part. Samples where that fails (divergence, one mode,
-    a tolerance miss) fall back to the eigenvalues of the state matrix.
+    a tolerance miss) and small batches take the eigenvalues of ``a`` instead. The result is in
+    the time scale of ``a`` (multiply by ``omega_1`` for 1/s).
     """
     b, n = system.omega.shape
     out = np.full(b, np.nan, complex)
     todo = np.ones(b, bool)
     if n >= 2 and b > 8:
-        scale = system.omega[:, 0]
-        c = _charpoly(system._scaled(system._state_poly, mach))  # type: ignore[attr-defined]
+        c = _charpoly(a)
         big = 2 * n
-        sign_o = (-1.0) ** np.arange(n)
-        odd = c[:, [big - (2 * j + 1) for j in range(n)]] * sign_o  # o_0 .. o_{n-1}
+        odd = c[:, [big - (2 * j + 1) for j in range(n)]] * (-1.0) ** np.arange(n)
         even = c[:, [big - 2 * j for j in range(n + 1)]] * (-1.0) ** np.arange(n + 1)
-        d = n - 1
+        d = n - 1  # odd part o_0 + o_1 z + ... + o_d z^d; companion of the monic form
         comp = np.zeros((b, d, d))
-        comp[:, 0, :] = -odd[:, d - 1::-1] / odd[:, d:d + 1] if d > 1 else -odd[:, :1] / odd[:, 1:2]
+        comp[:, 0, :] = -odd[:, d - 1::-1] / odd[:, d:d + 1] if d > 1 else \
+            -odd[:, :1] / odd[:, 1:2]
         if d > 1:
             comp[:, 1:, :-1] = np.eye(d - 1)
         z = np.linalg.eigvals(comp)  # (B, d)
@@ -509,24 +509,24 @@ def _critical_root(system: AeroelasticSystem, mach: np.ndarray, kind: np.ndarray
         pick = resid.argmin(axis=1)
         best = resid[np.arange(b), pick]
         ok = (best < 1e-6) & (kind == FLUTTER)
-        out[ok] = 1j * np.sqrt(z[np.arange(b), pick].real[ok]) * scale[ok]
+        out[ok] = 1j * np.sqrt(z[np.arange(b), pick].real[ok])
         todo = ~ok
     if np.any(todo):
-        i = np.flatnonzero(todo)
-        lam = np.linalg.eigvals(system.take(i).state_matrix(mach[i]))
-        out[i] = np.take_along_axis(lam, lam.real.argmax(axis=1)[:, None], axis=1)[:, 0]
+        lam = np.linalg.eigvals(a[todo])
+        out[todo] = np.take_along_axis(lam, lam.real.argmax(axis=1)[:, None], axis=1)[:, 0]
     return out
 
 
-def _null_vector(system: AeroelasticSystem, mach: np.ndarray, omega: np.ndarray) -> np.ndarray:
+def _null_vector(a: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """Modal amplitudes ``q`` (B, n) of the motion ``q e^(i w t)`` at the crossing.
 
-    Inverse iteration on ``Z = K(M) - w^2 I + i w D(M)``, singular at the crossing: one solve
-    with a generic right-hand side returns the null vector, magnified.
+    ``a`` are the scaled state matrices and ``omega`` the scaled frequency. Inverse iteration
+    on ``Z = K - w^2 I + i w D``, singular at the crossing: one solve with a generic right-hand
+    side returns the null vector, magnified.
     """
-    b, n = system.omega.shape
-    z = system.stiffness(mach).astype(complex)
-    z += 1j * omega[:, None, None] * system.damping(mach)
+    b, n2, _ = a.shape
+    n = n2 // 2
+    z = -a[:, n:, :n] - 1j * omega[:, None, None] * a[:, n:, n:]
     z[:, np.arange(n), np.arange(n)] -= (omega**2)[:, None]
     rhs = np.broadcast_to(np.linspace(1.0, 2.0, n)[None, :, None], (b, n, 1))
     try:

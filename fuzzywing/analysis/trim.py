@@ -180,27 +180,28 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
         u = np.linalg.solve(kmat, load)
     else:
         u = model.static_solve(load)
-        converged[:] = False
-        prev = None
+        done = np.zeros(b, bool)
+        prev = np.full(b, np.nan)
         for nit in range(1, maxiter + 1):  # noqa: B007 - nit is reported
             u_new = model.static_solve(load + model.point_loads(aero(model.point_slope(u))))
             step = u_new - u
             change = np.abs(step).max(axis=(1, 2))
             scale = np.abs(u_new).max(axis=(1, 2))
-            u = u_new
             # linear convergence at rate r (about q/q_D): the remaining error is r/(1-r) times
-            # the last step; estimated from two steps, it also extrapolates (Aitken)
-            if prev is None:
-                converged = change <= rtol * scale
-            else:
-                with np.errstate(divide="ignore", invalid="ignore"):
-                    r = np.where(prev > 0, change / prev, 1.0)
+            # the last step; estimated from two steps it also extrapolates (Aitken)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                r = change / prev
                 tail = np.where(r < 0.5, r / (1.0 - r), np.inf)
-                converged = change * tail <= rtol * scale
-                u = u + np.where(converged & np.isfinite(tail), tail, 0.0)[:, None, None] * step
-            prev = change
-            if np.all(converged | ~np.isfinite(scale)):
+                small = change <= rtol * scale
+                conv = small | (np.isfinite(tail) & (change * tail <= rtol * scale))
+            jump = np.where(conv & ~small & np.isfinite(tail), tail, 0.0)
+            active = ~done  # samples already converged keep their state
+            u = np.where(active[:, None, None], u_new + jump[:, None, None] * step, u)
+            done |= conv & active
+            prev = np.where(active, change, prev)
+            if np.all(done | ~np.isfinite(scale)):
                 break
+        converged = done
     wx = model.point_slope(u)
     # lift of the deformation of each column, (B, 1 or 2); none on a rigid wing
     elastic = np.zeros((b, u.shape[2])) if rigid else aero(wx).sum(axis=1)

@@ -115,3 +115,18 @@ def test_unknown_names(problem):
         fw.analyze(problem, np.ones((2, 3)))
     with pytest.raises(TypeError):
         fw.analyze("example1")
+
+
+def test_large_batch_paths_equal_single_analyses(problem):
+    # 300 samples take the large-batch paths (iterative trim, Hurwitz search, polynomial
+    # flutter frequency); a few of them are checked against single analyses
+    rng = np.random.default_rng(8)
+    lo, hi = problem.design.lower, problem.design.upper
+    x = lo + (hi - lo) * rng.random((300, 2))
+    r = fw.analyze(problem, x, analyses=CORE, chunk_size=128)
+    assert r["trim_converged"].all() and r["flutter_found"].all()
+    for i in (0, 131, 299):
+        one = fw.analyze(problem, x[i], analyses=CORE)
+        for name in ("flutter_mach", "flutter_frequency", "root_aoa", "stress_steady"):
+            assert r[name][i] == pytest.approx(one[name][0], rel=1e-7), name
+        np.testing.assert_array_equal(r["flutter_modes"][i], one["flutter_modes"][0])

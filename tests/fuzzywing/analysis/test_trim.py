@@ -140,3 +140,22 @@ def test_table2_steady_state_readings(setup):
     res = trim(model, lift, air.density, air.speed_of_sound, air.mach)
     assert res.root_aoa[0] == pytest.approx(0.03906, rel=0.06)
     assert res.stress[0] / PSF == pytest.approx(2.9487e6, rel=0.03)
+
+
+def test_iterative_batch_equals_direct_over_the_design_box(setup):
+    # regression: in a batch, samples that converge early must stay converged while the
+    # others iterate (the large-batch path of the kernel)
+    problem, params, _, _ = setup
+    rng = np.random.default_rng(3)
+    lo, hi = problem.design.lower, problem.design.upper
+    x = lo + (hi - lo) * rng.random((25, 2))
+    p25 = {k: np.full(25, v[0]) for k, v in params.items()}
+    model = build_model(problem, x, p25)
+    air = air_data(p25)
+    lift = required_lift(model, p25, problem.options)
+    it = trim(model, lift, air.density, air.speed_of_sound, air.mach, method="iterate")
+    di = trim(model, lift, air.density, air.speed_of_sound, air.mach, method="direct")
+    assert it.converged.all() and di.converged.all()
+    np.testing.assert_allclose(it.root_aoa, di.root_aoa, rtol=1e-8)
+    np.testing.assert_allclose(it.stress, di.stress, rtol=1e-8)
+    np.testing.assert_allclose(it.tip_deflection, di.tip_deflection, rtol=1e-8)
