@@ -91,3 +91,22 @@ def test_default_mesh_is_converged_to_two_percent(example2):
     assert n1 > 3 * n0
     np.testing.assert_array_less(np.abs(om0 / om1 - 1), 0.02)
     assert abs(mf0 / mf1 - 1) < 0.02
+
+
+def test_lanczos_matches_arpack_and_falls_back(wing, monkeypatch):
+    import scipy.sparse.linalg as spla
+
+    import fuzzywing.structure.fem.modal as modal
+
+    K, M = wing.stiffness_sparse(), wing.mass_sparse()
+    assert K.shape[0] > modal.DENSE_LIMIT  # the sparse path
+    lam = np.sort(spla.eigsh(K, k=6, M=M, sigma=0.0, tol=1e-14)[0])
+    om, phi = eigen(K, M, 6)
+    # both solvers sit at the round-off floor of this pencil (~1e-9 relative residual)
+    np.testing.assert_allclose(om, np.sqrt(lam), rtol=1e-8)
+    # too few Lanczos steps: the restarted ARPACK iteration takes over, same answer
+    monkeypatch.setattr(modal, "LANCZOS_MAXSTEPS", 5)
+    assert modal._lanczos(K, M, 6, modal.factorize(K)) is None
+    om2, phi2 = eigen(K, M, 6)
+    np.testing.assert_allclose(om2, om, rtol=1e-8)
+    np.testing.assert_allclose(np.abs(np.einsum("ij,ij->j", phi, M @ phi2)), 1.0, atol=1e-6)
