@@ -457,7 +457,7 @@ def _lean_max_stress(simulate: Callable[..., tuple], runway: Callable[[slice], n
         converged = converged and conv
         peak_tire[sidx] = tire_s.max(axis=1)
         coarse[sidx] = x_s[iq:, coarse_idx]
-    vals = stress_history(stress, coarse)
+    vals = _chunked_stress(stress, coarse)
     lower = vals.max(axis=1)
     d = coarse[np.arange(b), :, np.argmax(vals, axis=1)]  # (B, n)
     cand = np.zeros((b, n, _LEAN_CANDIDATES))
@@ -475,7 +475,7 @@ def _lean_max_stress(simulate: Callable[..., tuple], runway: Callable[[slice], n
             order = live[np.argsort(-bound[live])]
             live, left[sidx] = order[:_LEAN_CANDIDATES], bound[order[_LEAN_CANDIDATES]]
         cand[sidx, :, :live.size] = q_s[:, live]
-    peak = np.maximum(lower, stress_history(stress, cand).max(axis=1))
+    peak = np.maximum(lower, _chunked_stress(stress, cand).max(axis=1))
     rest = np.flatnonzero(left > peak * (1.0 + 1e-12))
     if rest.size:
         hist = {int(sidx): simulate(int(sidx), runway(slice(sidx, sidx + 1))[0])[0][iq:]
@@ -486,6 +486,12 @@ def _lean_max_stress(simulate: Callable[..., tuple], runway: Callable[[slice], n
                 chunk[sidx] = q_s[:, start:start + chunk.shape[2]]
             peak[rest] = np.maximum(peak[rest], stress_history(stress, chunk).max(axis=1)[rest])
     return peak, converged
+
+
+def _chunked_stress(stress: Any, q: np.ndarray, chunk: int = 256) -> np.ndarray:
+    """``stress_history`` over ``q`` (B, n, k) in time chunks (bounds the model's work arrays)."""
+    return np.concatenate([stress_history(stress, q[:, :, i:i + chunk])
+                           for i in range(0, q.shape[2], chunk)], axis=1)
 
 
 def _slowest_locked_frequency(ma: np.ndarray, ka: np.ndarray, mg_: np.ndarray, kt: np.ndarray,
