@@ -7,11 +7,13 @@ range of the operation over its arguments:
 * The correctly rounded IEEE 754 operations (``+ - * /``, ``sqrt``, ``x*x``) round to nearest, so
   the exact result lies within half an ulp of the computed one; the bounds are moved outward by
   ``eps * |v| + tiny`` (at least one ulp, at most two; ``tiny`` is the smallest subnormal).
-* The transcendental functions (``exp, log, sin, cos, tan, arctan``, real powers) come from
-  numpy's float64 loops, whose stated worst-case error is 4 ulp (numpy's SVML-based AVX-512
-  loops; the glibc ones are below 1 ulp, and this module's tests measure below 0.7 ulp against
-  mpmath). Their bounds are moved outward by ``8 * (eps * |v| + tiny)``
-  (:data:`TRANSCENDENTAL_ULPS` = 8, twice the stated bound; between 8 and 16 ulps).
+* The transcendental functions (``exp, log, sin, cos, tan, arctan``, powers) come from numpy's
+  float64 loops (SIMD or libm), which are not correctly rounded. numpy's own accuracy tests
+  (``numpy/_core/tests/test_umath_accuracy.py`` with its ``umath-validation-set-*.csv`` data)
+  hold these float64 functions to 1 ulp (2 for float64 cbrt and tanh, up to 4 for float32); this
+  module's tests measure below 0.7 ulp against mpmath. Their bounds are moved outward by
+  ``8 * (eps * |v| + tiny)`` (:data:`TRANSCENDENTAL_ULPS` = 8, twice the largest tolerance in
+  those tests; between 8 and 16 ulps).
 * ``abs``, ``minimum``, ``maximum``, negation and the hull need no rounding.
 
 Division by an interval that contains zero follows the extended reals: if zero is interior to
@@ -50,8 +52,9 @@ _TINY = float(np.finfo(np.float64).smallest_subnormal)
 _MAX = float(np.finfo(np.float64).max)
 #: Unit roundoff u = 2**-53 of round-to-nearest (Higham, *Accuracy and Stability*, Sec. 2.1).
 _U = _EPS / 2
-#: Outward widening, in ulps, of numpy's transcendental functions: twice the 4 ulp worst-case
-#: error stated for numpy's float64 SVML loops (numpy 1.22 release notes).
+#: Outward widening, in ulps, of numpy's transcendental functions: twice the largest tolerance
+#: (4 ulp) of numpy's own accuracy tests (test_umath_accuracy.py); float64 exp, log, sin, cos,
+#: tan and arctan are held to 1 ulp there.
 TRANSCENDENTAL_ULPS = 8
 #: Beyond this magnitude sin/cos/tan are bounded by their global range: the extremum search below
 #: divides by 2*pi in floating point, and its error grows with |x|.
