@@ -52,6 +52,7 @@ def _measure() -> dict[str, float]:
         "batch10k_s": round(min(batch_walls), 3),
         "batch10k_cpu_s": round(min(batch_cpus), 3),
         "batch10k_flutter_found": int(r["flutter_found"].sum()),
+        "batch10k_trim_converged": int(r["trim_converged"].sum()),
     }
 
 
