@@ -169,7 +169,8 @@ COMMON_SCHEMA: dict[str, dict[str, QuantitySpec]] = {
 COMMON_OPTIONS: dict[str, OptionSpec] = {
     "flutter_modes": OptionSpec(int, 4, description="modes kept in the flutter analysis"),
     "piston_order": OptionSpec(int, 2, (1, 2, 3), "order of piston theory"),
-    "structural_damping": OptionSpec((int, float), 0.0, description="modal damping ratio in flutter"),
+    "structural_damping": OptionSpec((int, float), 0.0,
+                                     description="modal damping ratio in flutter"),
     "flutter_mach_max": OptionSpec((int, float), 30.0, description="flutter search limit"),
     "runway_profile": OptionSpec(str, "one_minus_cosine", ("one_minus_cosine", "psd"),
                                  "taxiing runway profile"),
@@ -237,7 +238,7 @@ register_model_schema(
                                        description="lowest Mach number of the flutter search"),
         "flutter_grid_points": OptionSpec(int, 30,
                                           description="points of the flutter bracketing grid"),
-        "flutter_method": OptionSpec(str, "hurwitz", ("hurwitz", "eig"),
+        "flutter_method": OptionSpec(str, "auto", ("auto", "hurwitz", "eig"),
                                      "stability function of the flutter search"),
     },
 )

@@ -48,6 +48,12 @@ __all__ = [
     "track_modes",
 ]
 
+#: Most modes for which ``method="auto"`` takes the Hurwitz route. The coefficients of the
+#: characteristic polynomial span about ``(omega_n / omega_1)^(2n)``; with 10 or more modes the
+#: Hurwitz determinant loses digits (measured: a 6e-4 error in M_F with 10 modes of a coarse
+#: beam, overflow with 12), so more modes use the eigenvalues.
+HURWITZ_MAX_MODES = 8
+
 #: Kinds of instability reported in :attr:`FlutterResult.kind`.
 NONE, FLUTTER, DIVERGENCE = 0, 1, 2
 
@@ -401,7 +407,7 @@ def _first_crossing(system: AeroelasticSystem, grid: np.ndarray, method: str, wh
 
 
 def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: float = 30.0,
-                 grid_points: int = 30, method: str = "hurwitz", xtol: float = 1e-9,
+                 grid_points: int = 30, method: str = "auto", xtol: float = 1e-9,
                  maxiter: int = 60) -> FlutterResult:
     """Lowest Mach number in ``[mach_min, mach_max]`` at which the system loses stability.
 
@@ -413,9 +419,11 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
         Search range of the Mach number [-].
     grid_points : int
         Points of the uniform bracketing grid (including both ends).
-    method : {"hurwitz", "eig"}
+    method : {"auto", "hurwitz", "eig"}
         Stability function (module docstring); the Hurwitz determinant is cheaper per system
-        and nearly linear in ``M`` near the root (4 Illinois steps against about 8).
+        and nearly linear in ``M`` near the root (4 Illinois steps against about 8), but
+        ill-conditioned for many modes: ``"auto"`` takes it up to :data:`HURWITZ_MAX_MODES`
+        modes and the eigenvalues above.
     xtol : float
         Relative tolerance of the root.
     maxiter : int
@@ -429,11 +437,13 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
         raise DomainError("flutter grid needs at least 2 points", quantity="flutter_grid_points")
     b, n = system.batch, system.n_modes
     grid = np.linspace(mach_min, mach_max, int(grid_points))
+    if method == "auto":
+        method = "hurwitz" if n <= HURWITZ_MAX_MODES else "eig"
     if method not in ("hurwitz", "eig"):
-        raise DomainError(f"unknown flutter method {method!r}; available: eig, hurwitz",
+        raise DomainError(f"unknown flutter method {method!r}; available: auto, eig, hurwitz",
                           quantity="flutter_method")
     a0 = system._scaled(system._state_poly, mach_min)  # type: ignore[attr-defined]
-    if b <= 8:  # a few systems: eigenvalues are cheaper than the Routh array
+    if b <= 8 or n > HURWITZ_MAX_MODES:  # few systems (eigenvalues are cheaper) or many modes
         unstable0 = np.linalg.eigvals(a0).real.max(axis=1) >= 0
     else:
         unstable0 = ~_routh_stable(_charpoly(a0))
@@ -489,7 +499,7 @@ def _critical_root(system: AeroelasticSystem, a: np.ndarray, kind: np.ndarray) -
     b, n = system.omega.shape
     out = np.full(b, np.nan, complex)
     todo = np.ones(b, bool)
-    if n >= 2 and b > 8:
+    if 2 <= n <= HURWITZ_MAX_MODES and b > 8:
         c = _charpoly(a)
         big = 2 * n
         odd = c[:, [big - (2 * j + 1) for j in range(n)]] * (-1.0) ** np.arange(n)
@@ -599,7 +609,7 @@ def flutter_analysis(ctx: AnalysisContext) -> dict[str, np.ndarray]:
     res = find_flutter(system, mach_min=float(opts.get("flutter_mach_min", 1.0)),
                        mach_max=float(opts.get("flutter_mach_max", 30.0)),
                        grid_points=int(opts.get("flutter_grid_points", 30)),
-                       method=str(opts.get("flutter_method", "hurwitz")))
+                       method=str(opts.get("flutter_method", "auto")))
     ctx.store["flutter"] = res
     return {"flutter_mach": res.mach, "flutter_frequency": res.frequency,
             "flutter_found": res.found, "flutter_modes": res.modes}

@@ -294,3 +294,19 @@ def test_flutter_mach_converges_as_h2_in_beam_elements():
     d = np.abs(np.diff(machs))
     assert d[0] / d[1] == pytest.approx(4.0, rel=0.05)
     assert d[1] < 1e-3 * machs[-1]
+
+
+@pytest.mark.parametrize("n_modes", [10, 12])
+def test_many_modes_use_eigenvalues(beam_system, n_modes):
+    # regression: the Hurwitz determinant of 20+ state variables loses digits (it gave a 6e-4
+    # error with 10 modes and overflowed with 12); "auto" switches to the eigenvalues
+    system, _ = beam_system(n=n_modes)
+    auto = find_flutter(system)
+    eig = find_flutter(system, method="eig")
+    assert auto.mach[0] == pytest.approx(eig.mach[0], rel=1e-9)
+    four = find_flutter(beam_system(n=4)[0]).mach[0]
+    assert auto.mach[0] == pytest.approx(four, rel=1e-3)
+    big = system.take(np.zeros(12, int))  # the batched paths (Routh start, polynomial root)
+    res = find_flutter(big)
+    np.testing.assert_allclose(res.mach, eig.mach[0], rtol=1e-9)
+    np.testing.assert_allclose(res.frequency, eig.frequency[0], rtol=1e-7)
