@@ -49,10 +49,11 @@ __all__ = [
 ]
 
 #: Most modes for which ``method="auto"`` takes the Hurwitz route. The coefficients of the
-#: characteristic polynomial span about ``(omega_n / omega_1)^(2n)``; with 10 or more modes the
-#: Hurwitz determinant loses digits (measured: a 6e-4 error in M_F with 10 modes of a coarse
-#: beam, overflow with 12), so more modes use the eigenvalues.
-HURWITZ_MAX_MODES = 8
+#: characteristic polynomial span about ``(omega_n / omega_1)^(2n)``; with more modes the
+#: Hurwitz determinant loses digits (measured over Example 1's design box: 1e-9 with 4 and 6
+#: modes, errors up to 40 % with 8 at extreme designs, overflow with 12), so more modes use the
+#: eigenvalues.
+HURWITZ_MAX_MODES = 6
 
 #: Kinds of instability reported in :attr:`FlutterResult.kind`.
 NONE, FLUTTER, DIVERGENCE = 0, 1, 2

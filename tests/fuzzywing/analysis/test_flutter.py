@@ -310,3 +310,19 @@ def test_many_modes_use_eigenvalues(beam_system, n_modes):
     res = find_flutter(big)
     np.testing.assert_allclose(res.mach, eig.mach[0], rtol=1e-9)
     np.testing.assert_allclose(res.frequency, eig.frequency[0], rtol=1e-7)
+
+
+@pytest.mark.parametrize("n_modes", [4, 6, 8])
+def test_auto_method_matches_eigenvalues_over_the_design_box(n_modes):
+    # regression: with 8 modes the Hurwitz route erred by up to 40 % at extreme designs
+    problem = fw.load_problem("example1")
+    lo, hi = problem.design.lower, problem.design.upper
+    rng = np.random.default_rng(1)
+    x = np.vstack([lo + (hi - lo) * rng.random((40, 2)), [lo, hi, [lo[0], hi[1]],
+                                                          [hi[0], lo[1]]]])
+    opts = {"flutter_modes": n_modes}
+    auto = fw.analyze(problem, x, analyses=("flutter",), options=opts)
+    eig = fw.analyze(problem, x, analyses=("flutter",),
+                     options={**opts, "flutter_method": "eig"})
+    np.testing.assert_allclose(auto["flutter_mach"], eig["flutter_mach"], rtol=1e-8)
+    np.testing.assert_allclose(auto["flutter_frequency"], eig["flutter_frequency"], rtol=1e-7)
