@@ -155,7 +155,7 @@ def test_example1_taxi_over_the_stochastic_runway():
     assert np.isfinite(res["stress_taxi"][0]) and res["stress_taxi"][0] > 0
 
 
-# -- the building blocks of the fast path -----------------------------------------------------------------
+# -- the building blocks of the fast path ----------------------------------------------------
 
 
 def test_linear_recursion_matches_the_plain_loop():
