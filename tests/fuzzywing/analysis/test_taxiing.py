@@ -230,3 +230,32 @@ def test_memory_bounded_mode_matches_the_full_histories(monkeypatch, candidates,
     assert not full.locked[1]
     np.testing.assert_allclose(lean.max_stress, full.stress.max(axis=1), rtol=1e-12)
     np.testing.assert_allclose(lean.max_tire_force, full.tire_force.max(axis=2), rtol=1e-12)
+
+
+def test_pitch_geometry_from_the_static_forces():
+    # heave and pitch on two tire springs: the centre of gravity sits where the static oleo
+    # forces balance (a_main = d F_nose / (F_main + F_nose)); the locked system's frequencies
+    # are those of the 2-DOF closed form
+    import scipy.linalg
+
+    from fuzzywing.analysis import taxiing
+
+    m_air, inertia, d, f1, f2 = 8.0e4, 6.0e6, 20.0, 3.0e5, 6.0e4
+    m1, m2, k1, k2 = 2000.0, 150.0, 1.7e7, 2.4e6
+    a_m = d * f2 / (f1 + f2)
+    a_n = d - a_m
+    mass = np.diag([m_air + m1 + m2, inertia + m1 * a_m**2 + m2 * a_n**2])
+    mass[0, 1] = mass[1, 0] = -m1 * a_m + m2 * a_n
+    stiff = np.array([[k1 + k2, -k1 * a_m + k2 * a_n], [-k1 * a_m + k2 * a_n,
+                                                         k1 * a_m**2 + k2 * a_n**2]])
+    exact = np.sqrt(scipy.linalg.eigh(stiff, mass, eigvals_only=True).min())
+    res = taxi_response(airframe_mass=m_air, main=GearData(m1, k1, f1, 1e12),
+                        nose=GearData(m2, k2, f2, 1e12), speed=1.0, gear_distance=d,
+                        profile=OneMinusCosineBump(0.02, 3.0), time_step=0.002,
+                        pitch_inertia=inertia)
+    settle = res.t[-1] - (d + 3.0) / 1.0
+    assert settle == pytest.approx(2 * np.pi / exact, abs=0.002)  # one period of the slowest mode
+    # the nose gear meets the bump first and pitches the airplane nose up
+    first = np.argmax(np.abs(res.pitch[0]) > 0)
+    assert res.pitch[0, first + 10] > 0
+    assert taxiing.MAX_SETTLE >= settle
