@@ -355,7 +355,7 @@ def analyze(problem: Problem, x: Any = None, params: Mapping[str, Any] | None = 
         pieces.append(ctx.results)
     values = pieces[0] if len(pieces) == 1 else \
         {k: np.concatenate([p[k] for p in pieces], axis=0) for k in pieces[0]}
-    units = {}
+    units: dict[str, str] = {}
     for n in names:
         units.update(ANALYSES[n].responses)
     units = {k: units.get(k, "dimensionless") for k in values}

@@ -137,7 +137,7 @@ def nonlinear_pressure_jump(thickness_slope: np.ndarray, v: np.ndarray, mach: fl
 
     def p(vn: np.ndarray) -> np.ndarray:
         r = vn / a
-        return rho * a**2 * sum(c * r ** (k + 1) for k, c in enumerate(coeffs))
+        return np.asarray(rho * a**2 * sum(c * r ** (k + 1) for k, c in enumerate(coeffs)))
 
     upper = p(u * thickness_slope + v)
     lower = p(u * thickness_slope - v)

@@ -581,11 +581,12 @@ def track_modes(system: AeroelasticSystem, mach: np.ndarray) -> np.ndarray:
             order = np.argsort(-lam[b].imag)[:n]  # the n roots of largest imaginary part
             lb, vb = lam[b, order], vec[b][:n, order]
             vb = vb / np.linalg.norm(vb, axis=0)
-            if prev_vec[b] is None:
+            last = prev_vec[b]
+            if last is None:
                 srt = np.argsort(lb.imag)
                 lb, vb = lb[srt], vb[:, srt]
             else:
-                mac = np.abs(prev_vec[b].conj().T @ vb) ** 2
+                mac = np.abs(last.conj().T @ vb) ** 2
                 _, col = scipy.optimize.linear_sum_assignment(-mac)
                 lb, vb = lb[col], vb[:, col]
             out[g, b] = lb

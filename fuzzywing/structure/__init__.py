@@ -44,7 +44,7 @@ class _ModelRegistry(Mapping[str, Builder]):
             module, _, func = entry.partition(":")
             entry = getattr(importlib.import_module(module), func)
             self._entries[name] = entry
-        return entry  # type: ignore[return-value]
+        return entry
 
     def __iter__(self) -> Any:
         return iter(self._entries)
