@@ -131,3 +131,44 @@ def test_bad_monte_carlo_input():
         r.probability(lambda s: s["y"][:10] > 0)
     with pytest.raises(UnknownNameError):
         r.probability(lambda s: s["y"] > 0, method="agresti")
+
+
+def test_convergence_rates_of_the_samplers():
+    # RMS error of the mean of exp(0.3 X1 + 0.2 X2) over 16 seeds at n = 256 ... 4096: random
+    # sampling converges as n^-1/2 (central limit theorem); scrambled Sobol on a smooth
+    # integrand much faster (Owen 1997: n^-3/2 (log n)^((d-1)/2) for smooth f, here
+    # observed near n^-1 at these n, where the Gaussian tails still dominate).
+    exact = math.exp(0.065)
+    inputs = {"x1": stats.norm(), "x2": stats.norm()}
+
+    def f(d):
+        return {"y": np.exp(0.3 * d["x1"] + 0.2 * d["x2"])}
+
+    ns = np.array([256, 1024, 4096])
+    slopes = {}
+    for sampler in ("random", "sobol"):
+        rmse = []
+        for n in ns:
+            errs = [float(propagate(f, inputs, MonteCarlo(n=int(n), sampler=sampler, seed=s))
+                          .mean().estimate) - exact for s in range(16)]
+            rmse.append(math.sqrt(np.mean(np.square(errs))))
+        slopes[sampler] = np.polyfit(np.log(ns), np.log(rmse), 1)[0]
+    assert -0.7 < slopes["random"] < -0.3
+    assert slopes["sobol"] < -0.8
+
+
+def test_binomial_interval_coverage_exact():
+    # Coverage of a 95 % interval at true p: sum over k of Binomial(n, p) pmf where p is inside
+    # the interval of k. Clopper-Pearson never covers less than 95 % (it inverts exact tests);
+    # Wilson stays close to 95 % on average (Brown, Cai & DasGupta, Statist. Sci. 16 (2001)).
+    n = 60
+    ks = np.arange(n + 1)
+    cov_w = []
+    for p in np.linspace(0.05, 0.95, 19):
+        pmf = stats.binom.pmf(ks, n, p)
+        cp = [clopper_pearson_interval(int(k), n) for k in ks]
+        wi = [wilson_interval(int(k), n) for k in ks]
+        cov_cp = sum(w for w, (lo, hi) in zip(pmf, cp, strict=True) if lo <= p <= hi)
+        cov_w.append(sum(w for w, (lo, hi) in zip(pmf, wi, strict=True) if lo <= p <= hi))
+        assert cov_cp >= 0.95 - 1e-12
+    assert 0.93 < np.mean(cov_w) < 0.97
