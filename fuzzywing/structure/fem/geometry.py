@@ -35,15 +35,16 @@ def _polyline(y: Any, x: Any, name: str) -> tuple[np.ndarray, np.ndarray]:
     x = np.asarray(x, dtype=float)
     if y.ndim != 1 or y.shape != x.shape or y.size < 2:
         raise DomainError(f"{name}: expected matching lists of at least two y and x values, "
-                          f"found {y.size} y and {x.size} x", quantity=name)
+                          f"found {y.size} y and {x.size} x", quantity=f"{name}_y")
     if not (np.all(np.isfinite(y)) and np.all(np.isfinite(x))):
-        raise DomainError(f"{name}: non-finite coordinate", quantity=name)
+        raise DomainError(f"{name}: non-finite coordinate", quantity=f"{name}_x")
     if np.any(np.diff(y) <= 0):
         i = int(np.argmax(np.diff(y) <= 0))
         raise DomainError(f"self-intersecting planform: the {name} polyline must run from root "
                           f"to tip with strictly increasing y, but point {i + 1} "
                           f"(y = {y[i + 1]:g} m)"
-                          f" does not lie outboard of point {i} (y = {y[i]:g} m)", quantity=name)
+                          f" does not lie outboard of point {i} (y = {y[i]:g} m)",
+                          quantity=f"{name}_y")
     return y, x
 
 
@@ -97,11 +98,11 @@ class Planform:
         te_y, te_x = _polyline(self.te_y, self.te_x, "trailing_edge")
         if le_y[0] != 0.0 or te_y[0] != 0.0:
             raise DomainError("planform: both edges must start at the root, y = 0",
-                              quantity="planform")
+                              quantity="leading_edge_y" if le_y[0] != 0.0 else "trailing_edge_y")
         if not np.isclose(le_y[-1], te_y[-1], rtol=1e-9, atol=0.0):
             raise DomainError(f"planform: the leading edge ends at y = {le_y[-1]:g} m but the "
                               f"trailing edge at y = {te_y[-1]:g} m; both must end at the tip",
-                              quantity="planform")
+                              quantity="trailing_edge_y")
         object.__setattr__(self, "le_y", le_y)
         object.__setattr__(self, "le_x", le_x)
         object.__setattr__(self, "te_y", te_y)
@@ -112,7 +113,7 @@ class Planform:
             i = int(np.argmax(c <= 0.0))
             raise DomainError(f"self-intersecting planform: the trailing edge is not aft of the "
                               f"leading edge at y = {ys[i]:g} m (chord {c[i]:g} m)",
-                              quantity="planform")
+                              quantity="leading_edge_x")
 
     @property
     def semispan(self) -> float:

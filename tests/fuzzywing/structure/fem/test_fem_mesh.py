@@ -97,10 +97,11 @@ def test_unconstrained_stiffness_has_the_rigid_motions_of_the_half_model(example
 def test_bad_planforms_are_named():
     with pytest.raises(DomainError, match="self-intersecting planform") as exc:
         Planform([0.0, 5.0, 3.0, 10.0], [0.0, 1.0, 2.0, 3.0], [0.0, 10.0], [8.0, 8.0])
-    assert exc.value.quantity == "leading_edge"
+    assert exc.value.quantity == "leading_edge_y"  # the problem-file key to fix
     # edges cross: the leading edge runs aft of the trailing edge outboard
-    with pytest.raises(DomainError, match="self-intersecting planform"):
+    with pytest.raises(DomainError, match="self-intersecting planform") as exc:
         Planform([0.0, 10.0], [0.0, 9.0], [0.0, 10.0], [8.0, 8.0])
+    assert exc.value.quantity == "leading_edge_x"
     with pytest.raises(DomainError, match="both must end at the tip"):
         Planform([0.0, 10.0], [0.0, 5.0], [0.0, 9.0], [8.0, 8.0])
 
@@ -147,7 +148,8 @@ def test_problem_file_geometry_errors_name_the_key(example2, tmp_path):
     le_x = example2.params["geometry.leading_edge_x"].value.copy()
     le_x[-1] = 1.1 * example2.params["geometry.trailing_edge_x"].value[-1]
     p = _problem_with_geometry(example2, leading_edge_x=le_x)
-    with pytest.raises(ProblemFileError, match="self-intersecting planform"):
+    with pytest.raises(ProblemFileError,
+                       match=r"\[geometry.leading_edge_x\].*self-intersecting planform"):
         layout_from_problem(p)
     # a planform whose area is not the stated one
     p = _problem_with_geometry(example2, planform_area=2 * example2.value("geometry.planform_area"))
