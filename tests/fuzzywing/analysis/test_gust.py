@@ -244,3 +244,24 @@ def test_default_frequency_grid_is_converged_for_example1():
     default = psd_gust_response(gm, **kw)
     fine = psd_gust_response(gm, omega=np.geomspace(1e-5, 1e4, 400_000), **kw)
     assert default.a_bar[0] == pytest.approx(fine.a_bar[0], rel=1e-3)
+
+
+def test_time_and_frequency_domain_agree():
+    # the discrete-gust history of the unsteady (Wagner/Kussner) model equals the inverse
+    # Fourier transform of its frequency response times the gust's spectrum: the PSD and the
+    # discrete approach use one model
+    gm, coef, *_ = _restrained_dof("unsteady", k=2e5, m=100.0)
+    lg, u = 20.0, 3.0
+    dt, n = 1e-3, 2**15  # 32.8 s: the response has decayed
+    res = discrete_gust_response(gm, speed=SPEED, u_max=u, gust_length=lg, stress=coef,
+                                 duration=(n - 1) * dt, n_out=n)
+    signed = coef[0, 0] * res.modal[0, 0]
+    t = np.arange(n) * dt
+    wg = np.where(SPEED * t <= lg, 0.5 * u * (1 - np.cos(2 * np.pi * SPEED * t / lg)), 0.0)
+    omega = 2 * np.pi * np.fft.rfftfreq(n, dt)
+    h = psd_gust_response(gm, speed=SPEED, scale=SCALE, intensity=1.0, stress_coeff=coef,
+                          omega=omega).stress_response[0, 0]
+    via_fft = np.fft.irfft(h * np.fft.rfft(wg), n)
+    # the two differ by the sampling of the input (first-order hold against the FFT's
+    # trigonometric interpolation), second order in dt: 9e-5 of the peak at 1 ms
+    np.testing.assert_allclose(via_fft, signed, rtol=0, atol=3e-4 * np.abs(signed).max())
