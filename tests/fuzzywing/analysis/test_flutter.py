@@ -326,3 +326,62 @@ def test_auto_method_matches_eigenvalues_over_the_design_box(n_modes):
                      options={**opts, "flutter_method": "eig"})
     np.testing.assert_allclose(auto["flutter_mach"], eig["flutter_mach"], rtol=1e-8)
     np.testing.assert_allclose(auto["flutter_frequency"], eig["flutter_frequency"], rtol=1e-7)
+
+
+def test_beam_flutter_agrees_with_analytic_mode_galerkin_model():
+    # two models of the same wing: the FE modes + point quadrature + Hurwitz search of the
+    # kernel, against exact cantilever modes (Blevins, Table 8-1 shapes; sin((2j-1) pi y/2L)),
+    # hand-integrated chord integrals of second-order piston theory (see hand_state_matrix),
+    # trapezoidal span integrals and an eigenvalue scan refined by brentq
+    problem = fw.load_problem("example1")
+    r = fw.analyze(problem, analyses=("flutter",))
+    from fuzzywing.structure import build_model
+
+    params = {k: np.atleast_1d(float(v.value)) for k, v in problem.params.items()}
+    m = build_model(problem, problem.design.x0[None], params)
+    air = air_data(params)
+    rho, a = air.density[0], air.speed_of_sound[0]
+    ei, mu, gj, ip = (m.bending_stiffness[0], m.mass_per_length[0], m.torsion_stiffness[0],
+                      m.polar_mass_per_length[0])
+    span, c = m.semispan[0], m.chord[0]
+    tau = m.thickness[0] / c
+    y = np.linspace(0.0, span, 4001)
+    bl = np.array([1.8751040687, 4.6940911330])  # beta_n L, cos x cosh x = -1
+    shapes, omega = [], []
+    for x in bl:
+        b = x / span
+        sig = (np.cosh(x) + np.cos(x)) / (np.sinh(x) + np.sin(x))
+        phi = np.cosh(b * y) - np.cos(b * y) - sig * (np.sinh(b * y) - np.sin(b * y))
+        phi /= np.sqrt(np.trapezoid(mu * phi**2, y))
+        shapes.append((phi, np.zeros_like(y)))
+        omega.append(x**2 * np.sqrt(ei / (mu * span**4)))
+    for j in (1, 2):
+        psi = np.sin((2 * j - 1) * np.pi * y / (2 * span))
+        psi /= np.sqrt(np.trapezoid(ip * psi**2, y))
+        shapes.append((np.zeros_like(y), psi))
+        omega.append((2 * j - 1) * np.pi / (2 * span) * np.sqrt(gj / ip))
+    order = np.argsort(omega)
+    shapes = [shapes[i] for i in order]
+    omega = np.array(omega)[order]
+
+    def state(mach):
+        u = mach * a
+        e = (GAMMA + 1) * mach * tau * c**2 / 8
+        n = len(shapes)
+        ka, da = np.zeros((n, n)), np.zeros((n, n))
+        for k, (hk, tk) in enumerate(shapes):
+            for l_, (hl, tl) in enumerate(shapes):
+                da[k, l_] = 2 * rho * a * np.trapezoid(
+                    c * hk * hl + e * (hk * tl + tk * hl) + c**3 / 12 * tk * tl, y)
+                ka[k, l_] = 2 * rho * a * u * np.trapezoid(-c * hk * tl - e * tk * tl, y)
+        kk = np.diag(omega**2) + ka
+        return np.block([[np.zeros((n, n)), np.eye(n)], [-kk, -da]])
+
+    def growth(mach):
+        return np.linalg.eigvals(state(mach)).real.max()
+
+    ref = scipy.optimize.brentq(growth, 7.0, 10.0, xtol=1e-10)
+    assert r["flutter_mach"][0] == pytest.approx(ref, rel=1e-3)
+    lam = np.linalg.eigvals(state(ref))
+    assert r["flutter_frequency"][0] == pytest.approx(abs(lam[np.argmax(lam.real)].imag),
+                                                      rel=1e-3)
