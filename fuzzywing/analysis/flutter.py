@@ -305,6 +305,9 @@ def _illinois(func: Callable[[np.ndarray, np.ndarray], np.ndarray], lo: np.ndarr
     ``xtol * x``.
     """
     lo, hi, flo, fhi = lo.copy(), hi.copy(), flo.copy(), fhi.copy()
+    # a residual far below the bracket's values: for the nearly linear margins the root is then
+    # within about 1e-3 xtol times the bracket width
+    ftol = 1e-3 * xtol * np.maximum(np.abs(flo), np.abs(fhi))
     side = np.zeros(lo.shape, int)
     x = 0.5 * (lo + hi)
     active = np.arange(lo.size)
@@ -326,7 +329,7 @@ def _illinois(func: Callable[[np.ndarray, np.ndarray], np.ndarray], lo: np.ndarr
         fhi[a] = np.where(pos & (side[a] == 1), 0.5 * fh, fh)
         flo[a] = np.where(~pos & (side[a] == -1), 0.5 * fl, fl)
         side[a] = np.where(pos, 1, -1)
-        done = (hi[a] - lo[a] <= xtol * hi[a]) | (step <= xtol * xa) | (fx == 0)
+        done = (hi[a] - lo[a] <= xtol * hi[a]) | (step <= xtol * xa) | (np.abs(fx) <= ftol[a])
         active = a[~done]
         if active.size == 0:
             break
