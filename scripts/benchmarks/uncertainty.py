@@ -38,8 +38,8 @@ def _interval_figures() -> dict[str, float]:
     c = rng.uniform(-1, 1, n)
     d = rng.uniform(-1, 1, n)
     y = Interval(np.minimum(c, d), np.maximum(c, d))
-    t_float = _best(lambda: a * c, 10)
-    t_mul = _best(lambda: x * y, 10)
+    t_float = _best(lambda: a * c, 30)
+    t_mul = _best(lambda: x * y, 30)
     t_add = _best(lambda: x + y, 10)
     t_exp = _best(lambda: np.exp(x), 5)
     t_fexp = _best(lambda: np.exp(a), 5)
@@ -90,6 +90,34 @@ class _Spin:
         return {"z": d["x"] * 1.0}
 
 
+def _burn(seconds: float) -> float:
+    t0 = time.thread_time()
+    while time.thread_time() - t0 < seconds:
+        pass
+    return seconds
+
+
+def _available_parallelism() -> float:
+    """Speed-up of two plain processes over one on 0.5 s of CPU each: the bound for Dask here.
+
+    2 on an idle 2-core machine; 1 when other jobs already keep one core busy.
+    """
+    import multiprocessing as mp
+
+    ctx = mp.get_context("fork")  # fork: the target needs no pickling (this file is no module)
+
+    def two() -> None:
+        procs = [ctx.Process(target=_burn, args=(0.5,)) for _ in range(2)]
+        for p in procs:
+            p.start()
+        for p in procs:
+            p.join()
+
+    t_one = _best(lambda: _burn(0.5), 2)
+    t_two = _best(two, 2)
+    return 2 * t_one / t_two
+
+
 def _dask_figures() -> dict[str, float | str]:
     try:
         import distributed
@@ -120,6 +148,7 @@ def _dask_figures() -> dict[str, float | str]:
             t_dask_sleep = _best(lambda: run(sleep, ex), 3)
             same = bool(np.array_equal(run(cpu, ex).outputs["z"], run(cpu, None).outputs["z"]))
     return {
+        "available_parallelism_2proc": round(_available_parallelism(), 2),
         "dask_serial_s": round(t_serial, 3),
         "dask_2workers_s": round(t_dask, 3),
         "dask_speedup": round(t_serial / t_dask, 2),
