@@ -387,3 +387,26 @@ def test_blocked_multiply_of_large_arrays_matches_small_path():
     p = a + rng.random(n) * (b - a)
     q = c + rng.random(n) * (d - c)
     assert np.all(big.contains(p * q))
+
+
+wide = st.floats(min_value=-1e308, max_value=1e308, allow_nan=False, allow_infinity=False)
+tiny_or_huge = st.one_of(wide, st.floats(min_value=-1e-300, max_value=1e-300))
+
+
+@settings(max_examples=300, deadline=None)
+@given(interval_and_point(tiny_or_huge), interval_and_point(tiny_or_huge),
+       st.sampled_from(["add", "sub", "mul", "div"]))
+def test_arithmetic_encloses_across_the_whole_float_range(xp, yq, op):
+    # overflow to infinity and underflow to subnormals or zero must still be enclosed
+    (x, p), (y, q) = xp, yq
+    if op == "div":
+        if q == 0:
+            return
+        assert encloses(x / y, mp(p) / mp(q))
+        return
+    f_iv, f_mp = BINARY[op]
+    r = f_iv(x, y)
+    exact = f_mp(mp(p), mp(q))
+    lo = mp(r.lo) if np.isfinite(r.lo) else -mpmath.inf
+    hi = mp(r.hi) if np.isfinite(r.hi) else mpmath.inf
+    assert lo <= exact <= hi
