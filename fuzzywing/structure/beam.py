@@ -48,10 +48,11 @@ CHORD_SIGN = np.array([1.0, 1.0, -1.0, -1.0])  # sign of the thickness slope dg/
 
 
 def _check(name: str, value: np.ndarray) -> np.ndarray:
-    value = np.asarray(value, dtype=float)
-    bad = ~np.isfinite(value) | (value <= 0)
-    if np.any(bad):
-        found = float(value[bad].ravel()[0])
+    value = np.atleast_1d(np.asarray(value, dtype=float))
+    ok = value > 0  # NaN compares false
+    ok &= value < np.inf
+    if not ok.all():
+        found = float(value[~ok].ravel()[0])
         raise DomainError(f"{name} must be positive and finite, found {found:g} (SI)",
                           quantity=name)
     return value
@@ -97,6 +98,10 @@ def _unit_beam(n_el: int, n_gauss: int) -> dict[str, np.ndarray]:
             "lam_t": lam_t, "phi_t": phi_t, "kb_inv": np.linalg.inv(kb),
             "kt_inv": np.linalg.inv(kt), "eta": eta, "weight": weight, "nw": nw, "nt": nth,
             "nw_t": np.ascontiguousarray(nw.T), "nt_t": np.ascontiguousarray(nth.T),
+            # the aerodynamic points of the unit beam and unit chord, station-major
+            "pt_x": np.tile(CHORD_POINTS, eta.size), "pt_eta": np.repeat(eta, CHORD_POINTS.size),
+            "pt_area": np.outer(weight, CHORD_WEIGHTS).ravel(),
+            "pt_sign": np.tile(CHORD_SIGN, eta.size),
             "line_load": line_load}
 
 
@@ -166,13 +171,14 @@ class BeamWing(StructuralModel):
                   "material.youngs_modulus": youngs_modulus,
                   "material.shear_modulus": shear_modulus, "material.density": density,
                   "geometry.solidity": solidity}
-        checked = {k: np.atleast_1d(_check(k, v)) for k, v in arrays.items()}
-        b = np.broadcast_shapes(*(v.shape for v in checked.values()))
+        checked = [_check(k, v) for k, v in arrays.items()]
+        b = np.broadcast_shapes(*(v.shape for v in checked))
         if len(b) != 1:
             raise DomainError(f"beam inputs must be scalars or arrays (B,), found shape {b}",
                               quantity="batch")
-        c, t, span, e, g, rho, s = (np.broadcast_to(v, b).astype(float) for v in checked.values())
-        if np.any(s > 1.0):
+        c, t, span, e, g, rho, s = (v if v.shape == b else np.broadcast_to(v, b).copy()
+                                    for v in checked)
+        if (s > 1.0).any():
             raise DomainError("geometry.solidity must not exceed 1", quantity="geometry.solidity")
         if int(n_elements) < 1:
             raise DomainError("beam_elements must be >= 1", quantity="beam_elements")
@@ -204,15 +210,12 @@ class BeamWing(StructuralModel):
     def _surface(self) -> AeroSurface:
         ref = self._ref
         c, span = self.chord[:, None], self.semispan[:, None]
-        s, q = ref["eta"].size, CHORD_POINTS.size
-        x = (c * np.tile(CHORD_POINTS, s)[None, :])
-        y = span * np.repeat(ref["eta"], q)[None, :]
-        area = span * c * np.outer(ref["weight"], CHORD_WEIGHTS).ravel()[None, :]
-        tau = (self.thickness / self.chord)[:, None]
-        slope = tau * np.tile(CHORD_SIGN, s)[None, :]
-        return AeroSurface(x=x, y=np.broadcast_to(y, x.shape).copy(), area=area,
-                           thickness_slope=slope, chord=np.broadcast_to(c, x.shape).copy(),
-                           pitch_axis_x=0.5 * self.chord)
+        chord = np.empty((self.batch, ref["pt_x"].size))
+        chord[:] = c
+        return AeroSurface(x=c * ref["pt_x"], y=span * ref["pt_eta"],
+                           area=(span * c) * ref["pt_area"],
+                           thickness_slope=(self.thickness / self.chord)[:, None] * ref["pt_sign"],
+                           chord=chord, pitch_axis_x=0.5 * self.chord)
 
     # -- matrices ---------------------------------------------------------------------------------
 
