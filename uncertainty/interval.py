@@ -210,13 +210,15 @@ def _div(x: Pair, y: Pair) -> Pair:
     # zero is the lower endpoint only: 1/y = [1/d, +inf]
     right = zero & (c == 0) & (d > 0)
     if right.any():
-        r_lo = _down(1.0 / d[right])
+        with np.errstate(over="ignore"):  # 1/d beyond the float range: _down keeps it valid
+            r_lo = _down(1.0 / d[right])
         r_hi = np.full(r_lo.shape, np.inf)
         lo[right], hi[right] = _mul((a[right], b[right]), (r_lo, r_hi))
     # zero is the upper endpoint only: 1/y = [-inf, 1/c]
     left = zero & (c < 0) & (d == 0)
     if left.any():
-        r_hi = _up(1.0 / c[left])
+        with np.errstate(over="ignore"):
+            r_hi = _up(1.0 / c[left])
         r_lo = np.full(r_hi.shape, -np.inf)
         lo[left], hi[left] = _mul((a[left], b[left]), (r_lo, r_hi))
     return lo, hi
