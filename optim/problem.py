@@ -267,6 +267,11 @@ class NLP:
         return approx_jacobian(lambda z: np.array([self._call_fun(z)[0]]), x,
                                np.array([fx]), self.lb, self.ub, self.fd)[0]
 
+    @property
+    def fd_gradient(self) -> bool:
+        """True when the objective gradient comes from finite differences (costs ``nfev``)."""
+        return not (self._fun_and_grad or callable(self._jac))
+
     # --------------------------------------------------------------- constraints
     def raw(self, x: Array) -> list[Array]:
         """Raw values of each constraint block at ``x`` (counted in ``ncev``)."""

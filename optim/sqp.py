@@ -48,6 +48,7 @@ class SQPOptions:
     finite_diff: str = "forward"
     soc: bool = True
     maxls: int = 30
+    kkt_estimate: bool | str = "auto"
     elastic_penalty: float = 100.0
     max_elastic_penalty: float = 1e10
     disp: bool = False
@@ -62,6 +63,9 @@ class SQPOptions:
         if not (self.hessian == "bfgs" or callable(self.hessian)):
             raise ValueError(f"hessian must be 'bfgs' or a callable, got {self.hessian!r}")
         get_qp_solver(self.qp_solver)  # unknown names raise, listing the available ones
+        if self.kkt_estimate not in (True, False, "auto"):
+            raise ValueError(f"kkt_estimate must be True, False or 'auto', got "
+                             f"{self.kkt_estimate!r}")
 
 
 def _viol_terms(ce: Array, ci: Array) -> tuple[Array, Array]:
@@ -128,6 +132,12 @@ def minimize_sqp(nlp: NLP, opts: SQPOptions,
     alpha = 0.0
     merit = np.nan
     nonlinear_cons = not nlp.all_linear
+    # stopping on the contraction estimate saves the gradient at the last point; worth it when
+    # that gradient costs n objective calls (finite differences)
+    use_estimate = (nlp.fd_gradient if opts.kkt_estimate == "auto"
+                    else bool(opts.kkt_estimate))
+    prev_unit = 0.0  # norm of the previous step if it was a full QP step, else 0
+    estimated = False
 
     while True:
         B = hess.matrix(x, lam_e, lam_i)
@@ -206,6 +216,36 @@ def minimize_sqp(nlp: NLP, opts: SQPOptions,
         alpha, x_new, f_new, raw_new, soc_used = ls
         ce_new, ci_new = nlp.cons(x_new, raw_new)
         merit = f_new + float(nu_e @ np.abs(ce_new) + nu_i @ np.maximum(-ci_new, 0.0))
+        unit = alpha == 1.0 and not soc_used and not elastic
+        dnorm = float(np.max(np.abs(d), initial=0.0))
+        if use_estimate and unit and prev_unit > 0.0:
+            est = _estimated_kkt(dnorm / prev_unit, stat, opts.tol, x_new, g, JE, JI, ci_new,
+                                 lam_e, lam_i, mu, lb, ub)
+            if (est is not None and NLP.violation(ce_new, ci_new) <= opts.ctol
+                    and est[1] <= opts.tol
+                    and _stationary_estimate(est[0], dnorm / prev_unit, f, f_new, g, d, ce, ci,
+                                             lam_e, lam_i, opts)):
+                history[-1]["soc"] = soc_used
+                # no gradient at x_new: report the quadratic model's, g + B d (= J^T lambda + mu)
+                x, f, ce, ci, g = x_new, f_new, ce_new, ci_new, g + B @ d
+                stat, comp = est
+                nit += 1
+                history.append({"nit": nit, "fun": f, "maxcv": NLP.violation(ce, ci),
+                                "stationarity": stat, "complementarity": comp,
+                                "step_length": alpha, "step_norm": np.nan, "merit": merit,
+                                "nfev": nlp.nfev, "kkt_estimated": True})
+                estimated = True
+                status = 0
+                if callback is not None:
+                    try:
+                        if wants_result:
+                            callback(intermediate_result=OptimizeResult(x=x.copy(), fun=f))
+                        else:
+                            callback(x.copy())
+                    except StopIteration:
+                        pass  # converged anyway
+                break
+        prev_unit = dnorm if unit else 0.0
         g_new = nlp.grad(x_new, f_new)
         JE_new, JI_new = nlp.cons_jac(x_new, raw_new)
         if hess.bfgs is not None:
@@ -231,6 +271,9 @@ def minimize_sqp(nlp: NLP, opts: SQPOptions,
     message = STATUS_MESSAGES[status]
     if status == 1 and viol > opts.ctol:
         message += f" The last iterate violates the constraints by {viol:.3g}."
+    if estimated:
+        message += (" Stationarity estimated from the contraction of the last two steps "
+                    "(no gradient at the last point).")
     if status == 4 and history:
         message += f" Attempts: {history[-1].get('qp_log', '')}."
     lam_blocks = nlp.split_multipliers(lam_e, lam_i)
@@ -239,7 +282,7 @@ def minimize_sqp(nlp: NLP, opts: SQPOptions,
         nfev=nlp.nfev, njev=nlp.njev, ncev=nlp.ncev, maxcv=viol,
         multipliers={"eq": lam_e, "ineq": lam_i, "lower": np.maximum(mu, 0.0),
                      "upper": np.maximum(-mu, 0.0), "constraints": lam_blocks},
-        kkt={"stationarity": stat, "complementarity": comp},
+        kkt={"stationarity": stat, "complementarity": comp, "estimated": estimated},
         method="sqp", qp_solver=opts.qp_solver, history=history,
     )
 
@@ -265,6 +308,33 @@ def _stationary(stat: float, f: float, g: Array, d: Array, ce: Array, ci: Array,
     return stat <= STATIONARITY_SLACK * opts.tol and pred <= opts.ftol * max(1.0, abs(f))
 
 
+def _stationary_estimate(stat_est: float, theta: float, f: float, f_new: float, g: Array,
+                         d: Array, ce: Array, ci: Array, lam_e: Array, lam_i: Array,
+                         opts: SQPOptions) -> bool:
+    """The test of :func:`_stationary` for the point ``x + d`` from contraction estimates.
+
+    The estimated stationarity must be below ``tol``, or below ``10 tol`` while the change of
+    the objective still to come, estimated as ``theta / (1 - theta)`` times the larger of the
+    last step's actual change and the QP's predicted change at ``x``, is below
+    ``ftol * max(1, |f|)``.
+    """
+    if stat_est <= opts.tol:
+        return True
+    pred = abs(float(g @ d)) + float(np.abs(lam_e) @ np.abs(ce) + np.abs(lam_i) @ np.abs(ci))
+    tail = theta / (1.0 - theta) * max(pred, abs(f_new - f))
+    return stat_est <= STATIONARITY_SLACK * opts.tol and tail <= opts.ftol * max(1.0, abs(f_new))
+
+
+def _kkt_scale(g: Array, JE: Array, JI: Array, lam_e: Array, lam_i: Array) -> float:
+    """Largest of 1, ``|grad f|`` and every ``|lambda_i grad c_i|`` (the KKT residuals' scale)."""
+    terms = [1.0, float(np.max(np.abs(g)))]
+    if lam_e.size:
+        terms.append(float(np.max(np.abs(lam_e[:, None] * JE))))
+    if lam_i.size:
+        terms.append(float(np.max(np.abs(lam_i[:, None] * JI))))
+    return max(terms)
+
+
 def _kkt(x: Array, g: Array, JE: Array, JI: Array, ci: Array, lam_e: Array, lam_i: Array,
          mu: Array, lb: Array, ub: Array) -> tuple[float, float]:
     """Scaled stationarity and complementarity residuals at ``x``.
@@ -272,14 +342,46 @@ def _kkt(x: Array, g: Array, JE: Array, JI: Array, ci: Array, lam_e: Array, lam_
     Both are divided by the largest of 1, ``|grad f|`` and every ``|lambda_i grad c_i|``, so a
     badly scaled objective or constraint does not make the test meaningless.
     """
-    terms = [1.0, float(np.max(np.abs(g)))]
-    if lam_e.size:
-        terms.append(float(np.max(np.abs(lam_e[:, None] * JE))))
-    if lam_i.size:
-        terms.append(float(np.max(np.abs(lam_i[:, None] * JI))))
-    scale = max(terms)
+    scale = _kkt_scale(g, JE, JI, lam_e, lam_i)
     r = g - JE.T @ lam_e - JI.T @ lam_i - mu
     stat = float(np.max(np.abs(r))) / scale
+    return stat, _complementarity(x, ci, lam_i, mu, lb, ub) / scale
+
+
+#: Largest ratio of successive full-step lengths for which the contraction estimate of the KKT
+#: residual at the new point is trusted (the iteration must be converging fast).
+THETA_MAX = 0.25
+#: Largest stationarity at ``x``, in units of ``tol``, from which the estimate is made: the
+#: step must start close to a KKT point already. On the Hock-Schittkowski set, 30 keeps the
+#: true (central-difference) stationarity at every point so returned below the worst that the
+#: measured test returns (about 6e-6 at tol = 1e-6); without this cap it reached 2.3e-5.
+PREV_STAT_FACTOR = 30.0
+
+
+def _estimated_kkt(theta: float, stat: float, tol: float, x_new: Array, g: Array, JE: Array,
+                   JI: Array, ci_new: Array, lam_e: Array, lam_i: Array, mu: Array, lb: Array,
+                   ub: Array) -> tuple[float, float] | None:
+    """KKT residuals at ``x_new = x + d`` without the gradient there.
+
+    With the QP's multipliers the stationarity residual at ``x`` is ``|B d|`` (QP optimality),
+    i.e. the size of the next step in the model's metric. When two successive full steps shrink
+    by the factor ``theta`` (a contracting iteration; Deuflhard 2004, *Newton Methods for
+    Nonlinear Problems*, Sec. 2.1), the residual left after the step is estimated as
+    ``theta / (1 - theta)`` times the one before it, the sum of the geometric tail of the
+    remaining steps. The complementarity is measured at ``x_new`` with the constraint values
+    already in hand. Returns None when ``theta`` is too large, or the stationarity at ``x`` above
+    ``PREV_STAT_FACTOR * tol``, for the estimate to be trusted.
+    """
+    if not 0.0 < theta <= THETA_MAX or not stat <= PREV_STAT_FACTOR * tol:
+        return None
+    scale = _kkt_scale(g, JE, JI, lam_e, lam_i)
+    return theta / (1.0 - theta) * stat, _complementarity(x_new, ci_new, lam_i, mu, lb,
+                                                          ub) / scale
+
+
+def _complementarity(x: Array, ci: Array, lam_i: Array, mu: Array, lb: Array,
+                     ub: Array) -> float:
+    """Unscaled complementarity ``max(|lambda_i c_i|, |mu_j| dist_j)`` at ``x``."""
     comp = 0.0
     if lam_i.size:
         comp = float(np.max(np.abs(lam_i * ci)))
@@ -287,7 +389,7 @@ def _kkt(x: Array, g: Array, JE: Array, JI: Array, ci: Array, lam_e: Array, lam_
     act = mu != 0.0
     if np.any(act):
         comp = max(comp, float(np.max(np.abs(mu[act]) * dist[act])))
-    return stat, comp / scale
+    return comp
 
 
 def _elastic_step(qp: QP, solver: str, rho: float, rho_max: float
