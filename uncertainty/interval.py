@@ -70,7 +70,7 @@ Pair = tuple[FloatArray, FloatArray]
 
 
 # --------------------------------------------------------------------------------------------
-# rounding helpers (operate in place on freshly computed arrays of ndim >= 1)
+# rounding functions (operate in place on freshly computed arrays of ndim >= 1)
 # --------------------------------------------------------------------------------------------
 def _widen(
     lo: FloatArray, hi: FloatArray, ulps: float = 1.0, scratch: FloatArray | None = None
@@ -494,7 +494,7 @@ class Interval:
         self._cap = cap
         return self
 
-    # ---- construction helpers ----------------------------------------------------------------
+    # ---- alternative constructors-------------------------------------------------------------
     @classmethod
     def from_mid_rad(cls, mid: ArrayLike, rad: ArrayLike) -> Interval:
         """Build the interval ``[mid - rad, mid + rad]``, rounded outward (``rad >= 0``)."""

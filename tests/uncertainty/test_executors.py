@@ -51,7 +51,7 @@ def test_thread_and_process_pools_match_serial():
             np.testing.assert_array_equal(pooled[key], arr, err_msg=f"{key} {type(ex).__name__}")
 
 
-def test_chunking_and_executor_helpers():
+def test_chunking_and_executor_functions():
     assert chunk_slices(10, 4) == [slice(0, 4), slice(4, 8), slice(8, 10)]
     with pytest.raises(InputError, match="chunk_size"):
         chunk_slices(10, 0)

@@ -1,4 +1,4 @@
-"""What every interval propagation method shares: boxes, results, the registry, helpers.
+"""What every interval propagation method shares: boxes, results, the registry, shared functions.
 
 A method bounds the outputs of a black-box model over one or several nested *boxes* (one per
 alpha level, lowest alpha first). Its signature is::
@@ -155,7 +155,7 @@ def available_methods() -> list[str]:
 
 
 # ------------------------------------------------------------------------------------------
-# helpers shared by the point-evaluating methods
+# functions shared by the point-evaluating methods
 # ------------------------------------------------------------------------------------------
 def check_options(method: str, options: dict[str, Any], allowed: Sequence[str]) -> None:
     """Reject unknown options loudly, naming the accepted ones."""
