@@ -33,6 +33,7 @@ polynomials in ``M``, so a Mach sweep only re-weights precomputed matrices.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -54,11 +55,12 @@ __all__ = [
 PISTON_ORDERS = (1, 2, 3)
 
 
-def thickness_coefficients(order: int, gamma: float) -> tuple[float, ...]:
+def thickness_coefficients(order: int, gamma: Any) -> tuple[Any, ...]:
     """Coefficients ``c_k`` of ``phi = sum_k c_k (M g')^k`` for piston theory of ``order``.
 
     From the derivative of the pressure series above with respect to ``v_n``: ``1``,
-    ``2 (gamma+1)/4 = (gamma+1)/2`` and ``3 (gamma+1)/12 = (gamma+1)/4``.
+    ``2 (gamma+1)/4 = (gamma+1)/2`` and ``3 (gamma+1)/12 = (gamma+1)/4``. ``gamma`` may be a
+    float or an array; so are the coefficients.
     """
     if order not in PISTON_ORDERS:
         raise DomainError(f"piston theory order must be one of {PISTON_ORDERS}, found {order!r}",
@@ -74,8 +76,7 @@ def thickness_factor(thickness_slope: np.ndarray, mach: np.ndarray | float, orde
     g = np.asarray(gamma, float)
     g = g[..., None] if g.ndim else g
     phi = np.ones_like(thickness_slope * m)
-    coeffs = (1.0, 0.5 * (g + 1.0), 0.25 * (g + 1.0))[:order]
-    thickness_coefficients(order, 1.4)  # validates the order
+    coeffs = thickness_coefficients(order, g)
     for k in range(1, order):
         phi = phi + coeffs[k] * (m * thickness_slope) ** k
     return phi
@@ -180,11 +181,8 @@ def generalized_matrices(surface: AeroSurface, w: np.ndarray, wx: np.ndarray, or
     """Project piston theory on shapes with ``w``, ``wx`` (B, P, n) at the surface points."""
     g = np.asarray(gamma, float)
     g = g[:, None] if g.ndim else g
-    coeffs = thickness_coefficients(order, 1.4)  # validates the order
-    weights = []
-    for k in range(len(coeffs)):
-        ck = (1.0, 0.5 * (g + 1.0), 0.25 * (g + 1.0))[k]
-        weights.append(ck * surface.area * surface.thickness_slope**k)
+    weights = [ck * surface.area * surface.thickness_slope**k
+               for k, ck in enumerate(thickness_coefficients(order, g))]
     wk = np.stack(weights, axis=1)  # (B, K, P)
     wt = np.swapaxes(w, 1, 2)[:, None]  # (B, 1, n, P)
     weighted = wt * wk[:, :, None, :]  # (B, K, n, P)
