@@ -118,9 +118,11 @@ def minimize(
         with cvxpy installed), ``hessian`` (``"bfgs"`` or a
         callable ``hess(x)`` / ``hess(x, v)`` giving the Hessian of the objective / of the
         Lagrangian ``f - sum_k v_k . c_k``), ``finite_diff`` (``"forward"``/``"central"``),
-        ``soc`` (True), ``maxls`` (30), ``elastic_penalty`` (100), ``max_elastic_penalty``
-        (1e10), ``disp`` (False). For ``"penalty"`` see :class:`optim.penalty.PenaltyOptions`;
-        for ``"slsqp"`` scipy's SLSQP options.
+        ``soc`` (True), ``kkt_estimate`` (``"auto"``: with finite-difference gradients,
+        stop on a contraction estimate of the KKT residual without a gradient at the last
+        point; True/False to force), ``maxls`` (30), ``elastic_penalty`` (100),
+        ``max_elastic_penalty`` (1e10), ``disp`` (False). For ``"penalty"`` see
+        :class:`optim.penalty.PenaltyOptions`; for ``"slsqp"`` scipy's SLSQP options.
     callback : callable, optional
         ``callback(xk)`` or ``callback(intermediate_result=OptimizeResult)`` after each
         iteration; raising ``StopIteration`` stops the run (status 5).

@@ -84,7 +84,7 @@ def test_bad_kkt_estimate_option():
         optim.minimize(lambda x: x @ x, [1.0, 2.0], options={"kkt_estimate": "sometimes"})
 
 
-@pytest.mark.parametrize("name", ["hs043", "hs100", "hs104"])
+@pytest.mark.parametrize("name", ["hs035", "hs043", "hs100", "hs104"])
 def test_nfev_counts_every_call_once(name):
     # nfev must equal the calls the objective actually received, and no point is evaluated twice
     p = HS_PROBLEMS[name]
@@ -98,3 +98,13 @@ def test_nfev_counts_every_call_once(name):
     assert res.success
     assert res.nfev == len(seen)
     assert len(set(seen)) == len(seen)
+
+
+def test_second_order_correction_only_when_small_and_not_nil():
+    from optim.sqp import SOC_MAX_RATIO, _soc_worth_trying
+
+    d = np.array([1.0, -2.0])
+    assert not _soc_worth_trying(d, d.copy())  # nil: would evaluate the rejected point again
+    assert _soc_worth_trying(d, d + 0.5 * SOC_MAX_RATIO * np.array([0.0, 2.0]))
+    assert not _soc_worth_trying(d, d + 2.0 * SOC_MAX_RATIO * np.array([0.0, 2.0]))
+    assert not _soc_worth_trying(np.zeros(2), np.ones(2))
