@@ -18,6 +18,8 @@ from optim.testing import HS_PROBLEMS
 RUNS = {
     "sqp_osqp": ("sqp", {"qp_solver": "osqp"}),
     "sqp_clarabel": ("sqp", {"qp_solver": "clarabel"}),
+    # the measured KKT test only (a gradient at the last point), for the estimated stop's saving
+    "sqp_osqp_measured": ("sqp", {"qp_solver": "osqp", "kkt_estimate": False}),
     "penalty": ("penalty", {}),
     "slsqp": ("slsqp", {"maxiter": 500}),
     # SLSQP's default ftol (1e-6 on the change of f) stops short of the 1e-6 accuracy on
