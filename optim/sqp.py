@@ -428,14 +428,18 @@ def _elastic_step(qp: QP, solver: str, rho: float, rho_max: float
 #: the solution), where the corrected point was rejected every time on the Hock-Schittkowski
 #: set (19 of 23 attempts had a ratio above 0.1, none was accepted).
 SOC_MAX_RATIO = 0.1
+#: Smallest correction ``|d_soc - d| / |d|`` worth an evaluation: a hundred times the QP
+#: back-ends' tolerances (1e-9 to 1e-10). Below it the "correction" only polishes the QP's
+#: answer (HS37 and HS48, linear constraints: ratios 2e-9 and 6e-9) or is nil.
+SOC_MIN_RATIO = 1e-7
 
 
 def _soc_worth_trying(d: Array, d_soc: Array) -> bool:
-    """True when the second-order correction is small against the step, but not nil."""
+    """True when the second-order correction is small against the step, but above QP noise."""
     dn = float(np.max(np.abs(d), initial=0.0))
     corr = float(np.max(np.abs(d_soc - d), initial=0.0))
     # a nil correction would evaluate the rejected point again
-    return dn > 0.0 and 1e-12 * dn < corr <= SOC_MAX_RATIO * dn
+    return dn > 0.0 and SOC_MIN_RATIO * dn < corr <= SOC_MAX_RATIO * dn
 
 
 def _line_search(nlp: NLP, x: Array, d: Array, f: float, phi0: float, D: float,

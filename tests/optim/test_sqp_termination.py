@@ -101,10 +101,12 @@ def test_nfev_counts_every_call_once(name):
 
 
 def test_second_order_correction_only_when_small_and_not_nil():
-    from optim.sqp import SOC_MAX_RATIO, _soc_worth_trying
+    from optim.sqp import SOC_MAX_RATIO, SOC_MIN_RATIO, _soc_worth_trying
 
     d = np.array([1.0, -2.0])
     assert not _soc_worth_trying(d, d.copy())  # nil: would evaluate the rejected point again
+    # of the order of the QP's tolerance: a polish of the QP answer, not a correction
+    assert not _soc_worth_trying(d, d + 0.5 * SOC_MIN_RATIO * np.array([0.0, 2.0]))
     assert _soc_worth_trying(d, d + 0.5 * SOC_MAX_RATIO * np.array([0.0, 2.0]))
     assert not _soc_worth_trying(d, d + 2.0 * SOC_MAX_RATIO * np.array([0.0, 2.0]))
     assert not _soc_worth_trying(np.zeros(2), np.ones(2))
