@@ -218,6 +218,11 @@ class Problem:
     paper: PaperReference
     raw: Mapping[str, Any] = field(repr=False, default_factory=dict)
 
+    def __reduce__(self) -> tuple[Any, tuple[str]]:
+        # Pickled as its source file (re-read on unpickling), so a Problem travels to process
+        # pools and Dask workers; its mapping proxies cannot be pickled themselves.
+        return (load_problem, (self.source,))
+
     def nominal(self) -> dict[str, float | np.ndarray]:
         """Nominal values of every parameter, by dotted key, in SI."""
         return {k: p.value for k, p in self.params.items()}

@@ -23,7 +23,7 @@ from fuzzywing.kernel import analyze
 from fuzzywing.problem import Problem
 from fuzzywing.study._driver import run_optimizer
 from fuzzywing.study.deterministic import FEAS_TOL, constraint_names
-from fuzzywing.study.model import uncertain_parameters
+from fuzzywing.study.model import response_outputs, uncertain_parameters
 from fuzzywing.study.nlp import BatchedNLP
 from fuzzywing.study.options import StudyOptions
 from fuzzywing.study.result import StudyResult
@@ -105,8 +105,8 @@ def optimize_probabilistic(problem: Problem, options: StudyOptions | None = None
     surrogate = _chance(g, opts, reliability)[0]
     constraints = {nm: float(v) for nm, v in zip(names, surrogate, strict=True)}
     check = recheck(problem, x, opts, names, keys, reliability)
-    responses: dict[str, Any] = {"flutter_mach": float(m.mean()),
-                                 "flutter_mach_std": float(m.std(ddof=1))}
+    responses = sample_means(problem, x, crn)
+    responses["flutter_mach_std"] = float(m.std(ddof=1))
     feasible = bool(max(constraints.values(), default=0.0) <= FEAS_TOL
                     and all(p["ci"][1] >= reliability for p in check["probability"].values()))
     return StudyResult(
@@ -116,6 +116,13 @@ def optimize_probabilistic(problem: Problem, options: StudyOptions | None = None
         nit=int(res.nit), nfev=nlp.n_points * opts.n_samples + opts.n_samples,
         njev=int(res.get("njev", 0)), history=history, seconds=time.perf_counter() - t0,
         options={**opts.to_dict(), "reliability": reliability}, check=check)
+
+
+def sample_means(problem: Problem, x: np.ndarray, crn: _Samples) -> dict[str, Any]:
+    """Sample mean of every response at design ``x`` over the inner sample [SI]."""
+    xs = np.clip(x[None, :] + crn.offsets, problem.design.lower, problem.design.upper)
+    out = response_outputs(analyze(problem, x=xs, params=crn.params))
+    return {k: float(v.mean()) for k, v in out.items() if not k.startswith("g.")}
 
 
 def recheck(problem: Problem, x: np.ndarray, opts: StudyOptions, names: list[str],

@@ -248,3 +248,11 @@ def test_alpha_outside_unit_interval():
     f = load_problem("example1").params["material.density"].fuzzy
     with pytest.raises(ValueError, match="alpha"):
         f.cut(1.5)
+
+
+def test_problem_pickles_through_its_file():
+    import pickle
+
+    p = load_problem("example1")
+    q = pickle.loads(pickle.dumps(p))
+    assert q.nominal() == p.nominal() and q.design == p.design

@@ -1,0 +1,79 @@
+"""``fuzzywing sweep PROBLEM --alphas ... --out DIR``: the alpha-cut sweep (fuzzy optima)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from fuzzywing.commands.optimize import add_study_arguments, study_options
+from fuzzywing.exceptions import FuzzyWingError
+from fuzzywing.problem import load_problem
+
+
+def register(sub: Any) -> None:
+    """Add the ``sweep`` subcommand."""
+    p = sub.add_parser(
+        "sweep", help="the interval study at several alpha levels (fuzzy optima)",
+        description="Run the interval study at each alpha level and write a table per level "
+                    "(DIR/level_<alpha>.csv and .json), DIR/sweep.csv and membership plots "
+                    "(DIR/membership_flutter_mach.png, DIR/membership_design.png). A killed "
+                    "sweep resumes with --resume without recomputing finished levels.")
+    p.add_argument("problem", help="built-in problem name or problem-file path")
+    p.add_argument("--alphas", default="0,0.25,0.5,0.75,1",
+                   help="comma-separated alpha levels (default 0,0.25,0.5,0.75,1)")
+    p.add_argument("--out", type=Path, required=True, help="output folder")
+    p.add_argument("--resume", action="store_true", help="keep the levels already in --out")
+    p.add_argument("--scheduler", help="address of a Dask distributed scheduler "
+                                       "(e.g. tcp://127.0.0.1:8786): run the levels there")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_study_arguments(p)
+    p.set_defaults(func=run)
+
+
+def parse_alphas(text: str) -> list[float]:
+    """``"0,0.5,1"`` -> [0.0, 0.5, 1.0], with a clear error for bad items."""
+    out = []
+    for item in text.split(","):
+        try:
+            out.append(float(item))
+        except ValueError:
+            raise FuzzyWingError(f"--alphas: {item!r} is not a number") from None
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run (or resume) the sweep and write its tables and plots."""
+    from fuzzywing.report import plot_membership
+    from fuzzywing.study.sweep import run_sweep
+
+    problem = load_problem(args.problem)
+    alphas = parse_alphas(args.alphas)
+    opts = study_options(args)
+    client = None
+    executor = None
+    if args.scheduler:
+        try:
+            from distributed import Client
+        except ImportError as exc:  # pragma: no cover - the extra is part of [all]
+            raise FuzzyWingError("--scheduler needs the 'distributed' extra: "
+                                 "pip install 'fuzzywing[distributed]'") from exc
+        client = Client(args.scheduler)
+        executor = client.get_executor()
+    try:
+        result = run_sweep(problem, alphas, opts, out=args.out, resume=args.resume,
+                           executor=executor, progress=not args.no_progress)
+    finally:
+        if client is not None:
+            client.close()
+    cuts = result.flutter_cuts()
+    plot_membership(result.alphas, {"flutter_mach": cuts[["lo", "hi"]].to_numpy()},
+                    args.out / "membership_flutter_mach.png")
+    names = problem.design.names
+    design = {n: [lv["x"][n] for lv in result.levels] for n in names}
+    plot_membership(result.alphas, design, args.out / "membership_design.png",
+                    units={n: problem.design.variables[i].unit for i, n in enumerate(names)})
+    print(result.table().to_string(index=False))
+    print(f"computed {len(result.computed)} level(s), loaded "
+          f"{len(result.alphas) - len(result.computed)}; results in {args.out}")
+    return 0

@@ -1,0 +1,202 @@
+"""The alpha-cut sweep: the interval study at several alpha levels, giving fuzzy optima.
+
+Each level is an independent interval study started from the initial design, so the results do
+not depend on the order the levels run in, on how many workers run them, or on an interruption:
+a level's result is written (atomically) to ``DIR/level_<alpha>.json`` as soon as it is done, and
+``resume=True`` loads the levels already on disk instead of recomputing them, after checking that
+they were made with the same problem data and options (``DIR/manifest.json``).
+
+With an ``executor`` (any :class:`concurrent.futures.Executor`, e.g. a Dask client's
+``get_executor()``) the levels run in parallel; each task receives the problem file's path and
+the options (a :class:`~fuzzywing.problem.Problem` is rebuilt in the worker).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import logging
+from collections.abc import Callable, Sequence
+from concurrent.futures import Executor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from fuzzywing._version import __version__
+from fuzzywing.exceptions import FuzzyWingError
+from fuzzywing.io import atomic_write_json, atomic_write_text
+from fuzzywing.problem import Problem, load_problem
+from fuzzywing.study.interval import optimize_interval
+from fuzzywing.study.options import StudyOptions
+
+__all__ = ["SweepResult", "level_path", "level_table", "nested_lower_bounds", "run_sweep"]
+
+log = logging.getLogger(__name__)
+
+
+def level_path(out: Path, alpha: float) -> Path:
+    """File of one level's result."""
+    return out / f"level_{alpha:.4f}.json"
+
+
+def _fingerprint(problem: Problem, options: StudyOptions) -> str:
+    data = Path(problem.source).read_bytes()
+    opts = {k: v for k, v in options.to_dict().items() if k != "alpha"}
+    return hashlib.sha256(data + json.dumps(opts, sort_keys=True,
+                                            default=str).encode()).hexdigest()[:16]
+
+
+def _level_task(source: str, options: dict[str, Any]) -> dict[str, Any]:
+    """Run one level (in this process or a worker); returns its JSON summary."""
+    problem = load_problem(source)
+    opts = StudyOptions(**{k: (tuple(v) if k == "uncertain" and isinstance(v, list) else v)
+                           for k, v in options.items()})
+    result = optimize_interval(problem, opts)
+    summary = result.summary()
+    summary["x_si"] = result.x.tolist()
+    summary["x_bounds_si"] = result.x_bounds.tolist() if result.x_bounds is not None else None
+    summary["history"] = result.history.to_dict(orient="list")
+    return summary
+
+
+@dataclass
+class SweepResult:
+    """Per-level summaries of an alpha sweep, lowest alpha first."""
+
+    problem: Problem
+    alphas: tuple[float, ...]
+    levels: list[dict[str, Any]]
+    computed: tuple[float, ...]
+    out: Path | None
+
+    def flutter_cuts(self) -> pd.DataFrame:
+        """Flutter-Mach interval of the optimum at each level (columns alpha, lo, hi)."""
+        rows = [{"alpha": a, "lo": lv["flutter_mach"][0], "hi": lv["flutter_mach"][1]}
+                for a, lv in zip(self.alphas, self.levels, strict=True)]
+        return pd.DataFrame(rows)
+
+    def table(self) -> pd.DataFrame:
+        """One row per level: alpha, design intervals, flutter Mach interval, feasibility."""
+        rows = []
+        for a, lv in zip(self.alphas, self.levels, strict=True):
+            row: dict[str, Any] = {"alpha": a}
+            for name, v in lv["x"].items():
+                row[f"{name}_lo"], row[f"{name}_hi"] = v
+            row["flutter_mach_lo"], row["flutter_mach_hi"] = lv["flutter_mach"]
+            row["feasible"] = lv["feasible"]
+            row["nit"] = lv["nit"]
+            row["nfev"] = lv["nfev"]
+            rows.append(row)
+        return pd.DataFrame(rows)
+
+
+def run_sweep(problem: Problem, alphas: Sequence[float], options: StudyOptions | None = None,
+              *, out: str | Path | None = None, resume: bool = False,
+              executor: Executor | None = None, progress: bool = True,
+              on_level: Callable[[float, dict[str, Any]], None] | None = None) -> SweepResult:
+    """Run the interval study at each alpha level.
+
+    Parameters
+    ----------
+    problem : Problem
+        The problem (loaded from a file; workers reload it from ``problem.source``).
+    alphas : sequence of float
+        Alpha levels in [0, 1].
+    options : StudyOptions, optional
+        Study options; ``alpha`` is set per level.
+    out : path, optional
+        Folder of the per-level results, the manifest and the summary table.
+    resume : bool
+        Load levels already in ``out`` (made with the same data and options).
+    executor : Executor, optional
+        Runs the levels in parallel.
+    progress : bool
+        Show a progress bar.
+    on_level : callable, optional
+        Called as ``on_level(alpha, summary)`` after each level is stored.
+    """
+    opts = options or StudyOptions()
+    levels = sorted({float(a) for a in alphas})
+    if not levels:
+        raise FuzzyWingError("the sweep needs at least one alpha level")
+    bad = [a for a in levels if not 0.0 <= a <= 1.0]
+    if bad:
+        raise FuzzyWingError(f"alpha levels must lie in [0, 1], found {bad}")
+    folder = Path(out) if out is not None else None
+    fingerprint = _fingerprint(problem, opts)
+    done: dict[float, dict[str, Any]] = {}
+    if folder is not None:
+        manifest = folder / "manifest.json"
+        if resume and manifest.exists():
+            old = json.loads(manifest.read_text())
+            if old.get("fingerprint") != fingerprint:
+                raise FuzzyWingError(f"{folder}: cannot resume: the problem data or options "
+                                     f"differ from those of the run on disk")
+            for a in levels:
+                p = level_path(folder, a)
+                if p.exists():
+                    done[a] = json.loads(p.read_text())
+        elif not resume and any(folder.glob("level_*.json")):
+            log.warning("%s holds results of an earlier sweep; they are overwritten", folder)
+        atomic_write_json(manifest, {"problem": problem.name, "source": problem.source,
+                                     "fingerprint": fingerprint, "alphas": levels,
+                                     "options": opts.to_dict(), "version": __version__})
+    todo = [a for a in levels if a not in done]
+    computed: list[float] = []
+
+    def store(a: float, summary: dict[str, Any]) -> None:
+        done[a] = summary
+        computed.append(a)
+        if folder is not None:
+            atomic_write_text(level_path(folder, a).with_suffix(".csv"),
+                              level_table(summary).to_csv(index=False))
+            atomic_write_json(level_path(folder, a), summary)
+        if on_level is not None:
+            on_level(a, summary)
+
+    from tqdm.auto import tqdm
+
+    bar = tqdm(total=len(levels), initial=len(levels) - len(todo), desc="alpha levels",
+               disable=not progress)
+    try:
+        if executor is None:
+            for a in todo:
+                store(a, _level_task(problem.source, opts.replace(alpha=a).to_dict()))
+                bar.update()
+        else:
+            futures = {a: executor.submit(_level_task, problem.source,
+                                          opts.replace(alpha=a).to_dict()) for a in todo}
+            for a in todo:  # in level order: every level is stored as soon as it is awaited
+                store(a, futures[a].result())
+                bar.update()
+    finally:
+        bar.close()
+    result = SweepResult(problem, tuple(levels), [done[a] for a in levels], tuple(computed),
+                         folder)
+    if folder is not None:
+        table = result.table()
+        atomic_write_text(folder / "sweep.csv", table.to_csv(index=False))
+    return result
+
+
+def level_table(summary: dict[str, Any]) -> pd.DataFrame:
+    """One level's optimum as a table: quantity, lower, upper (the paper's units)."""
+    rows = [{"quantity": k, "lower": v[0], "upper": v[1]} for k, v in summary["x"].items()]
+    for k, v in summary["responses"].items():
+        lo, hi = (v if isinstance(v, list) else (v, v))
+        rows.append({"quantity": k, "lower": lo, "upper": hi})
+    return pd.DataFrame(rows)
+
+
+def nested_lower_bounds(result: SweepResult) -> bool:
+    """Whether the lower bound of the optimum's flutter-Mach interval rises with alpha.
+
+    At a higher alpha the box is smaller and the worst-case constraints are weaker, so the
+    optimal worst-case flutter Mach number cannot fall: a failure shows an optimizer that
+    stopped short at some level.
+    """
+    lo = np.array([lv["flutter_mach"][0] for lv in result.levels])
+    return bool(np.all(np.diff(lo) >= -1e-6 * np.abs(lo[1:])))
