@@ -353,8 +353,8 @@ def _kkt(x: Array, g: Array, JE: Array, JI: Array, ci: Array, lam_e: Array, lam_
 THETA_MAX = 0.25
 #: Largest stationarity at ``x``, in units of ``tol``, from which the estimate is made: the
 #: step must start close to a KKT point already. On the Hock-Schittkowski set, 30 keeps the
-#: true (central-difference) stationarity at every point so returned below the worst that the
-#: measured test returns (about 6e-6 at tol = 1e-6); without this cap it reached 2.3e-5.
+#: true (central-difference) KKT residual at every point so returned below 1e-5, in line with
+#: the measured test's worst (about 8e-6 at tol = 1e-6); without this cap it reached 2.3e-5.
 PREV_STAT_FACTOR = 30.0
 
 
