@@ -8,15 +8,31 @@ aerodynamic stiffness and ``F_a`` the load of a unit root angle,
 
 .. math:: (K + A_s) u = \alpha_0 F_a + F_I, \qquad L(u, \alpha_0) = n W / 2 .
 
-The system is linear: ``u = alpha_0 u_a + u_I`` with ``(K + A_s) u_a = F_a`` solved by the
-fixed-point iteration ``u <- K^{-1} (F_a - A_s u)`` (convergent below divergence, with rate
-``q / q_D``), which needs only the model's ``static_solve`` and the point maps. ``F_I`` is the
-inertia relief ``-n g M r`` of the wing's own mass, off by default (the reading of Table 2;
-docs/example1.md). Tip deflection ``tip_vector @ u``; steady stress ``model.stress(u)``.
+The system is linear: ``u = alpha_0 u_a + u_I`` with ``(K + A_s) u_a = F_a`` and
+``(K + A_s) u_I = F_I``, two load cases of one matrix, after which the lift equation gives
+``alpha_0`` in closed form. ``K + A_s`` is solved directly wherever that is affordable: by the
+model's own solver when it has one (``model.solve_with_aero(coef, F, return_sign=True)``, with
+``coef`` (B, P) the steady point forces per unit slope, ``f = coef * dw/dx``; the FE wing factorizes
+the sparse matrix once per sample), else densely for small batches. For large batches of a small
+model (the beam's Monte Carlo samples) the fixed-point iteration ``u <- K^{-1} (F_a - A_s u)``,
+which needs only ``static_solve`` and the point maps, is faster; it converges below divergence at
+the rate of the spectral radius of ``K^{-1} A_s``, which can approach one far from divergence (a
+complex pair: 0.94 for the FE wing at Table 4's optimum), so the samples on which it fails are
+solved directly. ``F_I`` is the inertia relief ``-n g M r`` of the wing's own mass, off by default
+(the reading of Table 2; docs/example1.md). Tip deflection ``tip_vector @ u``; steady stress
+``model.stress(u)``.
+
+Every sample gets a :attr:`TrimResult.status`: :data:`TRIMMED`; :data:`DIVERGED`, beyond static
+divergence (``det(K + A_s) <= 0``: no equilibrium near the undeformed wing); :data:`NO_TRIM`, the
+elastic wing's lift per unit root angle is not positive, so no nose-up angle gives the lift; or
+:data:`NOT_CONVERGED` (only from ``method="iterate"``). The trim analysis warns
+(:class:`TrimWarning`) with the count and reason of the samples it could not trim; their
+responses are NaN.
 """
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -29,7 +45,8 @@ from fuzzywing.exceptions import UnknownNameError
 from fuzzywing.structure.base import StructuralModel
 from fuzzywing.units import G0
 
-__all__ = ["TrimResult", "gross_weight", "load_factor", "required_lift", "trim"]
+__all__ = ["DIVERGED", "NOT_CONVERGED", "NO_TRIM", "STATUS_MESSAGES", "TRIMMED", "TrimResult",
+           "TrimWarning", "gross_weight", "load_factor", "required_lift", "trim"]
 
 #: Pound-force [N] and slug [kg] (exact by definition of the avoirdupois pound, NIST SP 811).
 LBF = 4.4482216152605
@@ -39,6 +56,21 @@ _ADDITIONAL = ("masses.fuselage", "masses.engines", "masses.fuel")
 
 #: Largest ``B * n_dof**2`` for which :func:`trim` assembles and solves ``K + A_s`` directly.
 DIRECT_LIMIT = 500_000
+#: Work-array size [bytes] of one column block of the dense fall-back solve of a large batch.
+DENSE_BLOCK_BYTES = 64 * 2**20
+
+#: Trim status of a sample (:attr:`TrimResult.status`).
+TRIMMED, DIVERGED, NO_TRIM, NOT_CONVERGED = 0, 1, 2, 3
+STATUS_MESSAGES = {
+    TRIMMED: "trimmed",
+    DIVERGED: "beyond static divergence: det(K + A_s) <= 0, no equilibrium of the elastic wing",
+    NO_TRIM: "no positive lift per unit root angle: no nose-up root angle gives the lift",
+    NOT_CONVERGED: "the fixed-point iteration did not converge (use method='auto')",
+}
+
+
+class TrimWarning(RuntimeWarning):
+    """Some samples could not be trimmed; their trim responses are NaN."""
 
 
 @dataclass(frozen=True)
@@ -62,7 +94,12 @@ class TrimResult:
     nit : int
         Fixed-point iterations used.
     converged : numpy.ndarray of bool
-        Whether the iteration converged (it does not at or beyond divergence).
+        Whether the sample is trimmed (``status == TRIMMED``).
+    status : numpy.ndarray of int
+        :data:`TRIMMED`, :data:`DIVERGED`, :data:`NO_TRIM` or :data:`NOT_CONVERGED` per sample.
+    method : str
+        The solution method used (``"model"``, ``"direct"``, ``"iterate"``; ``"iterate"`` with
+        a direct solve of the samples on which it failed when ``method="auto"``).
 
     """
 
@@ -74,6 +111,21 @@ class TrimResult:
     rigid_lift_fraction: np.ndarray
     nit: int
     converged: np.ndarray
+    status: np.ndarray
+    method: str = "direct"
+
+    @property
+    def messages(self) -> list[str]:
+        """The reason of :attr:`status` for every sample."""
+        return [STATUS_MESSAGES[int(s)] for s in self.status]
+
+    def summary(self) -> str:
+        """One line: how many samples were trimmed, and why the others were not."""
+        parts = [f"{int(np.count_nonzero(self.status == code))} of {self.status.size} samples "
+                 f"{STATUS_MESSAGES[code]}" for code in (TRIMMED, DIVERGED, NO_TRIM,
+                                                         NOT_CONVERGED)
+                 if np.any(self.status == code)]
+        return "; ".join(parts)
 
 
 def additional_mass(params: Mapping[str, np.ndarray], reading: str = "slug") -> np.ndarray:
@@ -143,17 +195,29 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
         Relative tolerance of the fixed-point iteration.
     maxiter : int
         Iteration limit.
-    method : {"auto", "direct", "iterate"}
-        ``"direct"`` assembles ``K + A_s`` (``n_dof`` columns through the point maps) and solves
-        it; ``"iterate"`` runs the fixed-point iteration of the module docstring; ``"auto"``
-        takes the direct solve while ``B n_dof^2 <= DIRECT_LIMIT``. The direct solve flags a
-        state beyond divergence by ``det(K + A_s) <= 0`` (the first divergence flips its sign).
+    method : {"auto", "model", "direct", "iterate"}
+        ``"model"`` hands ``K + A_s`` to the model's own solver ``model.solve_with_aero`` (the
+        FE wing: one sparse LU per sample); ``"direct"`` assembles ``K + A_s`` densely
+        (``n_dof`` columns through the point maps) and solves it; ``"iterate"`` runs the
+        fixed-point iteration of the module docstring. ``"auto"`` takes ``"model"`` when the
+        model has a solver, else ``"direct"`` while ``B n_dof^2 <= DIRECT_LIMIT``, else the
+        iteration, and solves the samples on which the iteration fails directly (dense, in
+        column blocks). The direct solves flag a state beyond divergence by
+        ``det(K + A_s) <= 0`` (``K`` is positive definite and the first divergence flips the
+        sign); a converged iteration is below divergence (spectral radius of ``K^-1 A_s`` < 1).
+
+    Returns
+    -------
+    TrimResult
+        NaN in the state, angle, deflection, stress and lift of every sample whose
+        :attr:`TrimResult.status` is not :data:`TRIMMED`; :attr:`TrimResult.messages` says why.
 
     """
     b = model.batch
     surf = model.surface
 
-    coef = steady_force_coefficients(surf, mach, rho, a, order, gamma)[:, :, None]
+    coef2 = steady_force_coefficients(surf, mach, rho, a, order, gamma)
+    coef = coef2[:, :, None]
 
     def aero(wx: np.ndarray) -> np.ndarray:
         return coef * wx
@@ -164,59 +228,119 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
         rhs.append(model.inertia_loads(inertia_accel)[:, :, None])
     load = np.concatenate(rhs, axis=2)  # (B, n_dof, 1 or 2)
     n = model.n_dof
+    solver = getattr(model, "solve_with_aero", None)
+    fallback = method == "auto"
     if method == "auto":
-        method = "direct" if b * n * n <= DIRECT_LIMIT else "iterate"
-    if method not in ("direct", "iterate"):
+        method = ("model" if solver is not None else
+                  "direct" if b * n * n <= DIRECT_LIMIT else "iterate")
+    if method not in ("model", "direct", "iterate"):
+        raise UnknownNameError("trim method", method, ["auto", "model", "direct", "iterate"])
+    if method == "model" and solver is None:
         raise UnknownNameError("trim method", method, ["auto", "direct", "iterate"])
-    converged = np.ones(b, bool)
+    status = np.full(b, TRIMMED)
     nit = 0
     if rigid:
         u = model.static_solve(load)
+    elif method == "model":
+        u, sign = solver(coef2, load, return_sign=True)
+        status[~(sign > 0)] = DIVERGED
     elif method == "direct":
-        wx_unit = model.point_slope(np.broadcast_to(np.eye(n), (b, n, n)))
-        kmat = model.stiffness_matrix() - model.point_loads(aero(wx_unit))
-        sign, _ = np.linalg.slogdet(kmat)
-        converged = sign > 0
-        u = np.linalg.solve(kmat, load)
+        u, sign = _dense_solve(model, aero, load, np.arange(b))
+        status[~(sign > 0)] = DIVERGED
     else:
-        u = model.static_solve(load)
-        done = np.zeros(b, bool)
-        prev = np.full(b, np.nan)
-        for nit in range(1, maxiter + 1):  # noqa: B007 - nit is reported
-            u_new = model.static_solve(load + model.point_loads(aero(model.point_slope(u))))
-            step = u_new - u
-            change = np.abs(step).max(axis=(1, 2))
-            scale = np.abs(u_new).max(axis=(1, 2))
-            # linear convergence at rate r (about q/q_D): the remaining error is r/(1-r) times
-            # the last step; estimated from two steps it also extrapolates (Aitken)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                r = change / prev
-                tail = np.where(r < 0.5, r / (1.0 - r), np.inf)
-                small = change <= rtol * scale
-                conv = small | (np.isfinite(tail) & (change * tail <= rtol * scale))
-            jump = np.where(conv & ~small & np.isfinite(tail), tail, 0.0)
-            active = ~done  # samples already converged keep their state
-            u = np.where(active[:, None, None], u_new + jump[:, None, None] * step, u)
-            done |= conv & active
-            prev = np.where(active, change, prev)
-            if np.all(done | ~np.isfinite(scale)):
-                break
-        converged = done
+        u, done, nit = _iterate(model, aero, load, rtol, maxiter)
+        status[~done] = NOT_CONVERGED
+        if fallback and not done.all():
+            # a slow or oscillating iteration (spectral radius of K^-1 A_s near one, possibly a
+            # complex pair) or a state beyond divergence: the exact solve tells which
+            idx = np.flatnonzero(~done)
+            u_idx, sign = _dense_solve(model, aero, load, idx)
+            u = u.copy()
+            u[idx] = u_idx
+            status[idx] = np.where(sign > 0, TRIMMED, DIVERGED)
     wx = model.point_slope(u)
     # lift of the deformation of each column, (B, 1 or 2); none on a rigid wing
     elastic = np.zeros((b, u.shape[2])) if rigid else aero(wx).sum(axis=1)
     rigid_lift = f_alpha.sum(axis=(1, 2))
     lift_alpha = rigid_lift + elastic[:, 0]
     lift_inertia = elastic[:, 1] if u.shape[2] > 1 else np.zeros(b)
-    alpha = (lift - lift_inertia) / lift_alpha
+    with np.errstate(divide="ignore", invalid="ignore"):
+        alpha = (lift - lift_inertia) / lift_alpha
+    # below divergence the elastic lift per unit root angle is positive; where it is not, no
+    # nose-up root angle produces the required lift
+    status[(status == TRIMMED) & ~(lift_alpha > 0)] = NO_TRIM
     state = alpha[:, None] * u[:, :, 0] + (u[:, :, 1] if u.shape[2] > 1 else 0.0)
-    bad = ~converged
+    bad = status != TRIMMED
     alpha = np.where(bad, np.nan, alpha)
     state = np.where(bad[:, None], np.nan, state)
     tip = np.einsum("bd,bd->b", model.tip_vector, state)
     stress = model.stress(state[:, :, None])[:, 0]
-    return TrimResult(alpha, state, tip, stress, np.where(bad, np.nan, lift),
-                      rigid_lift / lift_alpha, nit, converged)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        fraction = rigid_lift / lift_alpha
+    return TrimResult(alpha, state, tip, stress, np.where(bad, np.nan, lift), fraction, nit,
+                      ~bad, status, method)
+
+
+def _iterate(model: StructuralModel, aero: Any, load: np.ndarray, rtol: float, maxiter: int
+             ) -> tuple[np.ndarray, np.ndarray, int]:
+    """Aitken-accelerated fixed-point iteration ``u <- K^-1 (F + A_s u)`` on every sample.
+
+    Returns the states, which samples converged (B,) and the iterations used.
+    """
+    b = model.batch
+    u = model.static_solve(load)
+    done = np.zeros(b, bool)
+    prev = np.full(b, np.nan)
+    nit = 0
+    for nit in range(1, maxiter + 1):  # noqa: B007 - nit is reported
+        u_new = model.static_solve(load + model.point_loads(aero(model.point_slope(u))))
+        step = u_new - u
+        change = np.abs(step).max(axis=(1, 2))
+        scale = np.abs(u_new).max(axis=(1, 2))
+        # linear convergence at rate r (about q/q_D): the remaining error is r/(1-r) times
+        # the last step; estimated from two steps it also extrapolates (Aitken)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            r = change / prev
+            tail = np.where(r < 0.5, r / (1.0 - r), np.inf)
+            small = change <= rtol * scale
+            conv = small | (np.isfinite(tail) & (change * tail <= rtol * scale))
+        jump = np.where(conv & ~small & np.isfinite(tail), tail, 0.0)
+        active = ~done  # samples already converged keep their state
+        u = np.where(active[:, None, None], u_new + jump[:, None, None] * step, u)
+        done |= conv & active
+        prev = np.where(active, change, prev)
+        if np.all(done | ~np.isfinite(scale)):
+            break
+    return u, done, nit
+
+
+def _dense_solve(model: StructuralModel, aero: Any, load: np.ndarray, idx: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """Solve ``(K + A_s) u = F`` densely for the samples ``idx``; states and det signs.
+
+    ``A_s`` is assembled from ``n_dof`` unit states through the point maps, in column blocks
+    that keep the work arrays (``B x P x block``) near :data:`DENSE_BLOCK_BYTES`; the maps act on
+    the whole batch, the solve only on ``idx``.
+    """
+    b, n = model.batch, model.n_dof
+    if idx.size == b:
+        kmat = model.stiffness_matrix()
+    else:
+        kmat = model.stiffness_matrix()[idx]
+    p = model.surface.n_points
+    block = max(1, min(n, DENSE_BLOCK_BYTES // (8 * b * max(p, n))))
+    eye = np.eye(n)
+    if block >= n:
+        wx_unit = model.point_slope(np.broadcast_to(eye, (b, n, n)))
+        kmat = kmat - model.point_loads(aero(wx_unit))[idx]
+    else:
+        kmat = kmat.copy()
+        for j in range(0, n, block):
+            cols = np.broadcast_to(eye[:, j:j + block], (b, n, min(block, n - j)))
+            kmat[:, :, j:j + block] -= model.point_loads(aero(model.point_slope(cols)))[idx]
+    sign, _ = np.linalg.slogdet(kmat)
+    u = np.linalg.solve(kmat, load[idx])
+    return u, sign
 
 
 @register_analysis("trim", responses={"root_aoa": "rad", "tip_deflection": "m",
@@ -231,5 +355,8 @@ def trim_analysis(ctx: AnalysisContext) -> dict[str, np.ndarray]:
                air.speed_of_sound, air.mach, order=int(opts.get("piston_order", 2)),
                gamma=air.gamma, inertia_accel=n * G0 if relief else None)
     ctx.store["trim"] = res
+    if not res.converged.all():
+        warnings.warn(f"trim: {res.summary()}; their trim responses are NaN", TrimWarning,
+                      stacklevel=2)
     return {"root_aoa": res.root_aoa, "tip_deflection": res.tip_deflection,
             "stress_steady": res.stress, "trim_converged": res.converged}

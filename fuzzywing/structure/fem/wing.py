@@ -77,6 +77,46 @@ def _batch(name: str, value: Any, batch: int) -> np.ndarray:
     return np.broadcast_to(v, (batch,)).astype(float)
 
 
+def _factorize_aeroelastic(Ka: sp.spmatrix) -> spla.SuperLU:
+    """Sparse LU of ``K - A_s``: symmetric in pattern, nearly so in value.
+
+    The symmetric fill-reducing ordering of :func:`factorize` (minimum degree on ``K^T + K``)
+    with threshold pivoting that prefers the diagonal (accepted while at least 1 % of the
+    column's largest entry; else a row interchange): the aerodynamic part is small beside ``K``
+    on the diagonal, so the diagonal pivots are taken and the fill stays that of ``K`` (6 ms
+    against 10 ms for SuperLU's default on the wing).
+    """
+    return spla.splu(sp.csc_matrix(Ka), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.01,
+                     options={"SymmetricMode": True})
+
+
+def _permutation_parity(perm: np.ndarray) -> int:
+    """``+1`` for an even permutation, ``-1`` for an odd one (``n`` minus the cycle count).
+
+    Each element is labelled with the smallest index of its cycle by pointer doubling
+    (``log2 n`` vector steps); the cycles are the elements that keep their own label.
+    """
+    n = perm.size
+    nxt = np.asarray(perm, dtype=np.int64)
+    lab = np.arange(n)
+    span = 1
+    while span < n:
+        lab = np.minimum(lab, lab[nxt])
+        nxt = nxt[nxt]
+        span *= 2
+    cycles = int(np.count_nonzero(lab == np.arange(n)))
+    return -1 if (n - cycles) % 2 else 1
+
+
+def _lu_det_sign(lu: spla.SuperLU) -> float:
+    """Sign of the determinant of the matrix factorized by ``lu`` (SuperLU: ``L`` unit)."""
+    d = np.sign(lu.U.diagonal())
+    if np.any(d == 0):
+        return 0.0
+    neg = int(np.count_nonzero(d < 0))
+    return float((-1) ** neg * _permutation_parity(lu.perm_r) * _permutation_parity(lu.perm_c))
+
+
 class FEWing(StructuralModel):
     """Finite-element half wing for a batch of designs and material/mass parameters.
 
@@ -248,7 +288,8 @@ class FEWing(StructuralModel):
             out[b] = self._factor(b).solve(np.ascontiguousarray(F[b]))
         return out
 
-    def solve_with_aero(self, coef: np.ndarray, F: np.ndarray) -> np.ndarray:
+    def solve_with_aero(self, coef: np.ndarray, F: np.ndarray, *, return_sign: bool = False
+                        ) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
         """Solve the static aeroelastic system ``K u - L^T (coef * wx(u)) = F`` directly.
 
         ``coef`` (B, P) [N per unit slope] gives the steady point forces ``f = coef * dw/dx``
@@ -257,15 +298,24 @@ class FEWing(StructuralModel):
         fixed-point iteration ``u <- K^-1 (F + L^T (coef wx(u)))``, which converges only while
         the spectral radius of ``K^-1 A`` is below one (0.59 at Table 4's initial design, 0.94 at
         its optimum: the wing is far from divergence, but the iteration is slow there).
+
+        With ``return_sign`` it also returns the sign of ``det(K - L^T C W_x)`` per sample (B,):
+        ``K`` is positive definite, so the sign is ``+1`` below the first static divergence and
+        turns ``-1`` when a real eigenvalue of ``K^-1 A`` passes one (0 for a singular matrix).
+        The sign comes from the LU factors: ``det = sign(P_r) sign(P_c) prod(diag U)``.
         """
         coef = np.asarray(coef, dtype=float)
         F = np.asarray(F, dtype=float)
         A = self.assembly
         out = np.empty_like(F)
+        sign = np.empty(self.batch)
         for b in range(self.batch):
             Ka = self.stiffness_sparse(b) - A.w_points_t @ sp.diags(coef[b]) @ A.wx_points
-            out[b] = spla.splu(sp.csc_matrix(Ka)).solve(np.ascontiguousarray(F[b]))
-        return out
+            lu = _factorize_aeroelastic(Ka)
+            out[b] = lu.solve(np.ascontiguousarray(F[b]))
+            if return_sign:
+                sign[b] = _lu_det_sign(lu)
+        return (out, sign) if return_sign else out
 
     # -- maps to the aerodynamic points --
 

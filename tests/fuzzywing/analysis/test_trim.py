@@ -124,6 +124,7 @@ def test_trim_beyond_divergence_is_flagged(setup):
         res = trim(model, np.array([1e5]), air.density, air.speed_of_sound, np.array([25.0]),
                    maxiter=30, method=method)
         assert not res.converged[0] and np.isnan(res.root_aoa[0])
+        assert res.status[0] == (3 if method == "iterate" else 1)  # NOT_CONVERGED, DIVERGED
     # just below divergence both still trim
     ok = trim(model, np.array([1e5]), air.density, air.speed_of_sound, np.array([11.0]),
               method="direct")
@@ -159,3 +160,53 @@ def test_iterative_batch_equals_direct_over_the_design_box(setup):
     np.testing.assert_allclose(it.root_aoa, di.root_aoa, rtol=1e-8)
     np.testing.assert_allclose(it.stress, di.stress, rtol=1e-8)
     np.testing.assert_allclose(it.tip_deflection, di.tip_deflection, rtol=1e-8)
+
+
+def test_auto_trim_of_a_large_batch_solves_failed_iterations_directly(setup):
+    # B n_dof^2 above DIRECT_LIMIT: "auto" iterates; samples on which the iteration fails are
+    # solved by the dense system, which tells a slow iteration (Mach 11.5, just below the
+    # divergence Mach number of about 12) from a state beyond divergence (Mach 25)
+    from fuzzywing.analysis import trim as tr
+
+    problem, params, _, _ = setup
+    b = 160
+    pb = {k: np.full(b, v[0]) for k, v in params.items()}
+    model = build_model(problem, np.tile(problem.design.x0, (b, 1)), pb)
+    assert b * model.n_dof**2 > tr.DIRECT_LIMIT
+    air = air_data(pb)
+    mach = air.mach.copy()
+    mach[:3] = (11.5, 25.0, 11.5)
+    lift = np.full(b, 1e5)
+    kw = dict(maxiter=25)
+    auto = trim(model, lift, air.density, air.speed_of_sound, mach, **kw)
+    it = trim(model, lift, air.density, air.speed_of_sound, mach, method="iterate", **kw)
+    di = trim(model, lift, air.density, air.speed_of_sound, mach, method="direct")
+    assert auto.method == it.method == "iterate"
+    assert list(it.status[:3]) == [tr.NOT_CONVERGED] * 3 and it.converged[3:].all()
+    assert list(auto.status[:3]) == [tr.TRIMMED, tr.DIVERGED, tr.TRIMMED]
+    np.testing.assert_array_equal(auto.status, di.status)
+    ok = auto.converged
+    np.testing.assert_allclose(auto.root_aoa[ok], di.root_aoa[ok], rtol=1e-8)
+    np.testing.assert_allclose(auto.tip_deflection[ok], di.tip_deflection[ok], rtol=1e-8)
+    # converged iterations are kept as they are
+    np.testing.assert_array_equal(auto.u[3:], it.u[3:])
+    assert np.isnan(auto.root_aoa[1]) and "divergence" in auto.messages[1]
+    assert auto.summary() == ("159 of 160 samples trimmed; 1 of 160 samples "
+                              + tr.STATUS_MESSAGES[tr.DIVERGED])
+
+
+def test_model_solver_is_required_for_the_model_method(setup):
+    problem, params, model, air = setup
+    with pytest.raises(UnknownNameError):
+        trim(model, np.array([1e5]), air.density, air.speed_of_sound, air.mach, method="model")
+
+
+def test_trim_analysis_warns_about_samples_it_cannot_trim():
+    from fuzzywing.analysis.trim import TrimWarning
+
+    problem = fw.load_problem("example1")
+    with pytest.warns(TrimWarning, match="1 of 2 samples beyond static divergence"):
+        r = fw.analyze(problem, params={"flight.mach": np.array([2.0, 25.0])},
+                       analyses=("trim",))
+    assert r["trim_converged"].tolist() == [True, False]
+    assert np.isfinite(r["root_aoa"][0]) and np.isnan(r["root_aoa"][1])

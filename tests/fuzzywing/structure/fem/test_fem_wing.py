@@ -6,7 +6,9 @@ import dataclasses
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
 
+import fuzzywing
 from fuzzywing.exceptions import DomainError
 from fuzzywing.structure import MODELS, build_model
 from fuzzywing.structure.fem import FEWing
@@ -176,3 +178,164 @@ def test_trim_by_the_direct_solve_matches_the_shared_trim(example2, wing):
     assert alpha[0] == pytest.approx(ref.root_aoa[0], rel=1e-8)
     assert (wing.tip_vector @ (alpha[0] * u[0]))[0, 0] == pytest.approx(ref.tip_deflection[0],
                                                                        rel=1e-7)
+
+
+# -- the shared trim on the FE wing (fuzzywing.analysis.trim) --------------------------------
+
+IN = 0.0254
+#: Table 4's optimum design (interval midpoints rounded as in the issue): x1..x5 [in], x6 [in^2].
+TABLE4_OPTIMUM = np.array([0.21, 0.10, 0.09, 0.068, 0.24, 0.25 * IN]) * IN
+
+
+def _trim_setup(example2, x, scale=None):
+    from fuzzywing.analysis import trim as tr
+    from fuzzywing.atmosphere import air_data
+
+    params = {k: np.atleast_1d(v) if np.ndim(v) == 0 else v for k, v in example2.nominal().items()}
+    params.update(scale or {})
+    x = np.atleast_2d(x)
+    model = build_model(example2, x, params)
+    b = x.shape[0]
+    params = {k: np.broadcast_to(v, (b,)) if np.size(v) == 1 else v for k, v in params.items()}
+    air = air_data(params)
+    return model, air, tr.required_lift(model, params, example2.options)
+
+
+def _trim_residuals(model, air, lift, res):
+    """Relative residuals of the lift equation and of ``K u = F_aero(alpha_0, u)``, (B,) each."""
+    from fuzzywing.aero.piston import steady_force_coefficients
+
+    c = steady_force_coefficients(model.surface, air.mach, air.density, air.speed_of_sound, 2,
+                                  air.gamma)
+    wx = model.point_slope(res.u[:, :, None])[:, :, 0]
+    f = c * (wx - res.root_aoa[:, None])  # dw/dx of the pitched, deformed wing
+    lift_error = np.abs(f.sum(axis=1) - lift) / lift
+    F = model.point_loads(f[:, :, None])[:, :, 0]
+    k_error = np.array([np.abs(model.stiffness_sparse(b) @ res.u[b] - F[b]).max()
+                        / np.abs(F[b]).max() for b in range(model.batch)])
+    return lift_error, k_error
+
+
+def test_trim_at_the_initial_design_is_unchanged_by_the_direct_solve(example2):
+    from fuzzywing.analysis import trim as tr
+
+    model, air, lift = _trim_setup(example2, example2.design.x0)
+    res = tr.trim(model, lift, air.density, air.speed_of_sound, air.mach, gamma=air.gamma)
+    assert res.method == "model" and res.status[0] == tr.TRIMMED
+    # the fixed-point iteration, the trim's method before the direct solve, converges here
+    # (spectral radius of K^-1 A_s 0.59) and gives the same state
+    it = tr.trim(model, lift, air.density, air.speed_of_sound, air.mach, gamma=air.gamma,
+                 method="iterate")
+    assert it.converged[0]
+    assert res.root_aoa[0] == pytest.approx(it.root_aoa[0], rel=1e-8)
+    assert res.tip_deflection[0] == pytest.approx(it.tip_deflection[0], rel=1e-8)
+    assert res.stress[0] == pytest.approx(it.stress[0], rel=1e-8)
+    # docs/example2.md, mesh-convergence table, level 0: alpha_0 4.9961 deg, tip 64.61 in
+    assert np.degrees(res.root_aoa[0]) == pytest.approx(4.9961, abs=5e-5)
+    assert res.tip_deflection[0] / IN == pytest.approx(64.61, abs=5e-3)
+    le, ke = _trim_residuals(model, air, lift, res)
+    assert le[0] < 1e-8 and ke[0] < 1e-8
+
+
+def test_trim_at_table4_optimum_where_the_iteration_fails(example2):
+    from fuzzywing.analysis import trim as tr
+
+    model, air, lift = _trim_setup(example2, TABLE4_OPTIMUM)
+    res = tr.trim(model, lift, air.density, air.speed_of_sound, air.mach, gamma=air.gamma)
+    assert res.converged[0] and np.isfinite(res.root_aoa[0])
+    le, ke = _trim_residuals(model, air, lift, res)
+    assert le[0] < 1e-8 and ke[0] < 1e-8
+    # the dense direct solve of the same system (LAPACK) agrees
+    dense = tr.trim(model, lift, air.density, air.speed_of_sound, air.mach, gamma=air.gamma,
+                    method="direct")
+    assert dense.converged[0]
+    assert res.root_aoa[0] == pytest.approx(dense.root_aoa[0], rel=1e-8)
+    np.testing.assert_allclose(res.u, dense.u, rtol=0, atol=1e-8 * np.abs(dense.u).max())
+    # the fixed-point iteration does not converge here (a complex pair of K^-1 A_s of modulus
+    # 0.94), and says so
+    it = tr.trim(model, lift, air.density, air.speed_of_sound, air.mach, gamma=air.gamma,
+                 method="iterate", maxiter=60)
+    assert it.status[0] == tr.NOT_CONVERGED and np.isnan(it.root_aoa[0])
+
+
+def test_trim_over_random_designs_in_the_bounds(example2):
+    from fuzzywing.analysis import trim as tr
+
+    rng = np.random.default_rng(11)
+    lo, hi = example2.design.lower, example2.design.upper
+    x = lo + (hi - lo) * rng.random((20, lo.size))
+    x[0] = lo  # the thinnest corner: spectral radius of K^-1 A_s 2.3, no real eigenvalue above 1
+    model, air, lift = _trim_setup(example2, x)
+    res = tr.trim(model, lift, air.density, air.speed_of_sound, air.mach, gamma=air.gamma)
+    assert res.converged.all() and (res.status == tr.TRIMMED).all()
+    assert np.all(res.root_aoa > 0) and np.all(res.tip_deflection > 0)
+    le, ke = _trim_residuals(model, air, lift, res)
+    assert le.max() < 1e-8 and ke.max() < 1e-8
+    # batch = one sample at a time
+    one, air1, lift1 = _trim_setup(example2, x[7])
+    r1 = tr.trim(one, lift1, air1.density, air1.speed_of_sound, air1.mach, gamma=air1.gamma)
+    assert r1.root_aoa[0] == pytest.approx(res.root_aoa[7], rel=1e-12)
+
+
+def test_trim_beyond_divergence_is_reported(example2):
+    from fuzzywing.analysis import trim as tr
+
+    # reference: the generalized eigenproblem A_s u = lambda K u at the initial design (dense
+    # scipy.linalg.eigvals, test_fem_wing.py::test_divergence_pressure_of_the_initial_design)
+    # has one real eigenvalue of any size, 3.25e-5: static divergence at q_D = 30,768 q, so a
+    # stiffness 2e-5 of the nominal one (q_D = 0.62 q) is beyond it and 1e-4 (3.1 q) below
+    E = example2.nominal()["material.youngs_modulus"]
+    for factor, diverged in ((2e-5, True), (1e-4, False)):
+        scale = {"material.youngs_modulus": np.atleast_1d(factor * E)}
+        model, air, lift = _trim_setup(example2, example2.design.x0, scale)
+        res = tr.trim(model, lift, air.density, air.speed_of_sound, air.mach, gamma=air.gamma)
+        dense = tr.trim(model, lift, air.density, air.speed_of_sound, air.mach,
+                        gamma=air.gamma, method="direct")
+        # the sparse LU's determinant sign and LAPACK's slogdet agree
+        assert res.status[0] == dense.status[0] == (tr.DIVERGED if diverged else tr.TRIMMED)
+        assert np.isnan(res.root_aoa[0]) == diverged
+    assert "divergence" in res.messages[0] or not diverged
+    with pytest.warns(tr.TrimWarning, match="1 of 1 samples beyond static divergence"):
+        r = fuzzywing.analyze(example2, params={"material.youngs_modulus": 2e-5 * E},
+                              analyses=("trim",))
+    assert not r["trim_converged"][0] and np.isnan(r["root_aoa"][0])
+
+
+@pytest.mark.slow
+def test_divergence_pressure_of_the_initial_design(example2):
+    import scipy.linalg as sl
+
+    from fuzzywing.aero.piston import steady_force_coefficients
+
+    model, air, _ = _trim_setup(example2, example2.design.x0)
+    c = steady_force_coefficients(model.surface, air.mach, air.density, air.speed_of_sound, 2,
+                                  air.gamma)
+    A = model.assembly
+    a_s = (A.w_points_t @ sp.diags(c[0]) @ A.wx_points).toarray()
+    lam = sl.eigvals(a_s, model.stiffness_sparse().toarray())
+    lam = lam[np.isfinite(lam)]
+    real = lam[(np.abs(lam.imag) <= 1e-9 * np.abs(lam)) & (lam.real > 1e-6 * np.abs(lam).max())].real
+    assert real.size == 1 and 1.0 / real[0] == pytest.approx(30_768, rel=1e-3)
+    # the iteration matrix's spectral radius (docs/example2.md): 0.59, a complex pair
+    assert np.sort(np.abs(lam))[-1] == pytest.approx(0.591, abs=1e-3)
+
+
+def test_example2_file_sets_the_common_flutter_and_trim_options(tmp_path):
+    from importlib.resources import files
+
+    from fuzzywing.exceptions import ProblemFileError
+
+    text = (files("fuzzywing") / "problems" / "example2.toml").read_text()
+    assert "\n[options]\n" in text
+    extra = ('flutter_method = "eig"\nflutter_grid_points = 12\nflutter_mach_min = 1.2\n'
+             "trim_inertia_relief = true\n")
+    path = tmp_path / "ex2.toml"
+    path.write_text(text.replace("\n[options]\n", "\n[options]\n" + extra, 1))
+    p = fuzzywing.load_problem(path)
+    assert (p.options["flutter_method"], p.options["flutter_grid_points"],
+            p.options["flutter_mach_min"], p.options["trim_inertia_relief"]) == ("eig", 12, 1.2,
+                                                                                True)
+    # a beam-only option stays rejected in an FE problem
+    path.write_text(text.replace("\n[options]\n", "\n[options]\nbeam_elements = 8\n", 1))
+    with pytest.raises(ProblemFileError, match="beam_elements"):
+        fuzzywing.load_problem(path)
