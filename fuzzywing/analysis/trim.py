@@ -266,6 +266,7 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
     lift_inertia = elastic[:, 1] if u.shape[2] > 1 else np.zeros(b)
     with np.errstate(divide="ignore", invalid="ignore"):
         alpha = (lift - lift_inertia) / lift_alpha
+        fraction = rigid_lift / lift_alpha
     # below divergence the elastic lift per unit root angle is positive; where it is not, no
     # nose-up root angle produces the required lift
     status[(status == TRIMMED) & ~(lift_alpha > 0)] = NO_TRIM
@@ -275,8 +276,6 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
     state = np.where(bad[:, None], np.nan, state)
     tip = np.einsum("bd,bd->b", model.tip_vector, state)
     stress = model.stress(state[:, :, None])[:, 0]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        fraction = rigid_lift / lift_alpha
     return TrimResult(alpha, state, tip, stress, np.where(bad, np.nan, lift), fraction, nit,
                       ~bad, status, method)
 
@@ -323,23 +322,21 @@ def _dense_solve(model: StructuralModel, aero: Any, load: np.ndarray, idx: np.nd
     the whole batch, the solve only on ``idx``.
     """
     b, n = model.batch, model.n_dof
-    if idx.size == b:
-        kmat = model.stiffness_matrix()
-    else:
-        kmat = model.stiffness_matrix()[idx]
-    p = model.surface.n_points
-    block = max(1, min(n, DENSE_BLOCK_BYTES // (8 * b * max(p, n))))
+    every = idx.size == b
+    kmat = model.stiffness_matrix()
+    block = max(1, min(n, DENSE_BLOCK_BYTES // (8 * b * max(model.surface.n_points, n))))
     eye = np.eye(n)
-    if block >= n:
+    if every and block >= n:
         wx_unit = model.point_slope(np.broadcast_to(eye, (b, n, n)))
-        kmat = kmat - model.point_loads(aero(wx_unit))[idx]
+        kmat = kmat - model.point_loads(aero(wx_unit))
+        load_idx = load
     else:
-        kmat = kmat.copy()
+        kmat, load_idx = kmat[idx], load[idx]  # copies (fancy indexing)
         for j in range(0, n, block):
             cols = np.broadcast_to(eye[:, j:j + block], (b, n, min(block, n - j)))
             kmat[:, :, j:j + block] -= model.point_loads(aero(model.point_slope(cols)))[idx]
     sign, _ = np.linalg.slogdet(kmat)
-    u = np.linalg.solve(kmat, load[idx])
+    u = np.linalg.solve(kmat, load_idx)
     return u, sign
 
 
