@@ -241,7 +241,7 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
     nit = 0
     if rigid:
         u = model.static_solve(load)
-    elif method == "model":
+    elif method == "model" and solver is not None:
         u, sign = solver(coef2, load, return_sign=True)
         status[~(sign > 0)] = DIVERGED
     elif method == "direct":
