@@ -80,8 +80,10 @@ class OneMinusCosineBump(RunwayProfile):
         """Elevation [m] at ground positions ``x`` [m]."""
         x = np.asarray(x, dtype=float)
         inside = (x >= 0.0) & (x <= self.length)
-        return np.where(inside, 0.5 * self.height * (1.0 - np.cos(2.0 * np.pi * x / self.length)),
-                        0.0)
+        out = np.zeros(x.shape)
+        # the cosine only where the bump is (most of a taxi run is on the flat)
+        out[inside] = 0.5 * self.height * (1.0 - np.cos(2.0 * np.pi * x[inside] / self.length))
+        return out
 
 
 @dataclass(frozen=True)

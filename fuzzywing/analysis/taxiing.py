@@ -57,6 +57,7 @@ from fuzzywing.analysis._dynamics import (
     modal_data,
     stress_history,
 )
+from fuzzywing.analysis._taxi_batched import batched_locked_taxi
 from fuzzywing.analysis.registry import AnalysisContext, register_analysis
 from fuzzywing.analysis.runway import runway_from_problem
 from fuzzywing.exceptions import DomainError
@@ -89,6 +90,9 @@ _LEAN_CANDIDATES = 1024
 #: Below this many modal-history values (B x N x steps; 40 MB) the histories are kept and
 #: searched directly (one simulation per sample instead of two).
 _LEAN_STORE = 5_000_000
+#: Smallest batch solved by the batched locked path (its time loop costs about 3 us per step
+#: whatever the batch, the per-sample recursions about 1 ms per sample).
+BATCHED_MIN = 8
 
 
 @dataclass(frozen=True)
@@ -212,6 +216,7 @@ def taxi_response(
     gravity: float = G0,
     method: str = "auto",
     keep_stress: bool = True,
+    batched: bool | None = None,
 ) -> TaxiResult:
     """Integrate a taxi run over a runway profile.
 
@@ -256,6 +261,12 @@ def taxi_response(
         candidate times of an exact bounded search for the maximum stress are kept (see
         :func:`~fuzzywing.analysis._dynamics.max_stress`): the memory no longer grows with the
         batch times the number of steps, and the histories are ``None``.
+    batched : bool, optional
+        Without ``keep_stress``: solve the locked linear system for the whole batch at once
+        (:mod:`fuzzywing.analysis._taxi_batched`, time loop outside, batch inside), handing the
+        samples it does not fit to the per-sample path; the result is the same to rounding.
+        Default: batched from :data:`BATCHED_MIN` samples on (for fewer, the per-sample
+        recursions are faster).
 
     Returns
     -------
@@ -402,6 +413,11 @@ def taxi_response(
             sig = np.concatenate([stress_history(stress, q[:, :, i:i + _STRESS_CHUNK])
                                   for i in range(0, t.size, _STRESS_CHUNK)], axis=1)
             peak = sig.max(axis=1)
+    elif (method != "stepwise" and callable(stress)
+          and (b >= BATCHED_MIN if batched is None else batched)):
+        peak, peak_tire, locked, stepped, success = batched_locked_taxi(
+            ma=ma, ca=ca, ka=ka, mg_=mg_, kt=kt, fr=fr, t0=t0, c=c, iq=iq, h=h, t=t, v=v,
+            dist=dist, profile=profile, stress=stress, simulate=simulate, method=method)
     elif b * n * t.size <= _LEAN_STORE:
         # small enough to keep the modal histories: one simulation, bounded search on them
         q_all = np.zeros((b, n, t.size))

@@ -259,3 +259,74 @@ def test_pitch_geometry_from_the_static_forces():
     first = np.argmax(np.abs(res.pitch[0]) > 0)
     assert res.pitch[0, first + 10] > 0
     assert taxiing.MAX_SETTLE >= settle
+
+
+# -- the batched locked path against the per-sample path ------------------------------------
+
+
+def _varied_example1(b: int, seed: int = 3):
+    """Example 1 beam and parameters for ``b`` varied samples (designs +-5 %, data +-2 %)."""
+    from fuzzywing import load_problem
+    from fuzzywing.commands.loads import _params
+    from fuzzywing.structure import build_model
+
+    prob = load_problem("example1")
+    rng = np.random.default_rng(seed)
+    x = prob.design.x0[None, :] * (1 + 0.05 * rng.uniform(-1, 1, (b, prob.design.x0.size)))
+    params = dict(_params(prob))
+    for key in ("material.youngs_modulus", "geometry.semispan", "taxi.main_tire_stiffness",
+                "taxi.nose_tire_stiffness", "taxi.main_static_force", "taxi.damping",
+                "landing.gear_station"):
+        params[key] = np.asarray(params[key], float) * (1 + 0.02 * rng.uniform(-1, 1, b))
+    model = build_model(prob, x, params)
+    return prob, model, params
+
+
+@pytest.mark.parametrize("profile", ["one_minus_cosine", "psd"])
+def test_batched_path_matches_the_per_sample_path_on_example1(profile, monkeypatch):
+    # varied designs and data of the beam: the batched recursion (time loop outside, samples
+    # inside), its bounded stress search and the per-sample lfilter path give the same maxima
+    import fuzzywing.analysis.taxiing as taxiing
+
+    prob, model, params = _varied_example1(10)
+    opts = {**prob.options, "runway_profile": profile}
+    modes = model.modes(5)
+    new = taxiing.taxi_of_model(model, params, opts, modes, keep_stress=False).result
+    monkeypatch.setattr(taxiing, "BATCHED_MIN", 10**9)  # the reference: one sample at a time
+    ref = taxiing.taxi_of_model(model, params, opts, modes, keep_stress=False).result
+    assert ref.message == "linear" and new.message == "linear"
+    assert np.ptp(ref.max_stress) > 0.01 * ref.max_stress.mean()  # the samples do differ
+    np.testing.assert_allclose(new.max_stress, ref.max_stress, rtol=1e-10)
+    np.testing.assert_allclose(new.max_tire_force, ref.max_tire_force, rtol=1e-12)
+    np.testing.assert_array_equal(new.locked, ref.locked)
+
+
+@pytest.mark.parametrize("method", ["auto", "linear"])
+def test_batched_path_hands_sliding_and_lifting_samples_to_the_per_sample_path(method):
+    # one sample slides in its oleo (friction 500 N), one lifts its tire off (tall bump, light
+    # static force), the others stay locked: the batched result equals the per-sample one,
+    # whichever path each sample takes
+    b = 9
+    friction = np.full(b, 1e9)
+    friction[2] = 500.0
+    static = np.full(b, 29000.0)
+    static[5] = 300.0
+    kw = dict(airframe_mass=8800.0 * np.linspace(1.0, 1.1, b),
+              main=GearData(326.0, 1.25e6, static, friction),
+              nose=GearData(80.0, 8.75e4, 1750.0, 1e9), speed=0.6096, gear_distance=6.096,
+              profile=OneMinusCosineBump(0.1, 2.0), time_step=0.004,
+              omega=[30.0, 80.0, 180.0], coupling=[20.0, 0.0, 8.0], gear_shape=[0.005, 0.0, 0.01],
+              damping=0.025, duration=6.0, method=method)
+
+    def stress(q):  # a seminorm of the modal state, like a structural model's stress
+        return np.abs(np.einsum("n,bnk->bk", np.array([1e6, -3e5, 5e6]), q)) + \
+            0.5 * np.abs(np.einsum("n,bnk->bk", np.array([2e5, 1e6, 0.0]), q))
+
+    full = taxi_response(stress=stress, keep_stress=True, **kw)
+    new = taxi_response(stress=stress, keep_stress=False, batched=True, **kw)
+    old = taxi_response(stress=stress, keep_stress=False, batched=False, **kw)
+    assert not full.locked[2] and not full.locked[5] and full.locked[0]
+    for res in (new, old):
+        np.testing.assert_allclose(res.max_stress, full.stress.max(axis=1), rtol=1e-10)
+        np.testing.assert_allclose(res.max_tire_force, full.tire_force.max(axis=2), rtol=1e-10)
+        np.testing.assert_array_equal(res.locked, full.locked)
