@@ -110,6 +110,11 @@ _ISA_GAMMA = 1.4
 _ISA_TROPOPAUSE = 11000.0  # [m]
 
 
+#: Smallest batch whose PSD responses come from the stacked eigen-decompositions (a single
+#: design keeps the direct solve).
+BATCHED_MIN = 8
+
+
 def isa(altitude: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
     """Density [kg/m^3] and speed of sound [m/s] of the ISA at geopotential ``altitude`` [m].
 
@@ -243,15 +248,18 @@ def _leading_edge_delay(x: np.ndarray, y: np.ndarray, speed: np.ndarray) -> np.n
     A strip is the set of points within a spanwise tolerance of the point (half the mean spacing
     of the points' stations); delays are relative to the first point reached.
     """
-    out = np.zeros_like(x)
-    for s in range(x.shape[0]):
-        ys = y[s]
-        ptp = float(np.ptp(ys))
-        tol = 0.5 * ptp / max(np.sqrt(ys.size), 1.0) if ptp > 0 else np.inf
-        near = np.abs(ys[:, None] - ys[None, :]) <= tol
-        xle = np.where(near, x[s][None, :], np.inf).min(axis=1)
-        out[s] = (xle - xle.min()) / speed[s]
-    return out
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    ptp = np.ptp(y, axis=1)
+    with np.errstate(divide="ignore"):
+        tol = np.where(ptp > 0, 0.5 * ptp / max(np.sqrt(y.shape[1]), 1.0), np.inf)
+    xle = np.empty_like(x)
+    step = max(1, 4_000_000 // max(y.shape[1] ** 2, 1))  # samples per block of (P, P) arrays
+    for lo in range(0, x.shape[0], step):
+        sl = slice(lo, lo + step)
+        near = np.abs(y[sl, :, None] - y[sl, None, :]) <= tol[sl, None, None]  # (b, P, P)
+        xle[sl] = np.where(near, x[sl, None, :], np.inf).min(axis=2)
+    return (xle - xle.min(axis=1, keepdims=True)) / np.asarray(speed, dtype=float)[:, None]
 
 
 def gust_model(
@@ -553,7 +561,8 @@ def frequency_grid(omega_modes: np.ndarray, omega_max: float, n_base: int = 400,
 
 def psd_gust_response(model: GustModel, *, speed: float | np.ndarray, scale: float | np.ndarray,
                       intensity: float | np.ndarray, stress_coeff: np.ndarray,
-                      omega: np.ndarray | None = None) -> GustPSDResult:
+                      omega: np.ndarray | None = None,
+                      batched: bool | None = None) -> GustPSDResult:
     """RMS stress per unit RMS gust velocity (von Karman) and the design stress.
 
     Parameters
@@ -571,6 +580,10 @@ def psd_gust_response(model: GustModel, *, speed: float | np.ndarray, scale: flo
     omega : ndarray (m,) or (B, m), optional
         Frequency grid [rad/s]; default per sample :func:`frequency_grid` to 20 times the
         highest mode (the response falls as omega^-2 above it and the spectrum as omega^-5/3).
+    batched : bool, optional
+        Evaluate the frequency responses of the whole batch from stacked eigen-decompositions
+        of the state matrices (:func:`_batched_frequency_response`) instead of one stacked
+        linear solve per sample; equal to rounding. Default: from :data:`BATCHED_MIN` samples.
 
     """
     b = model.a.shape[0]
@@ -604,7 +617,10 @@ def psd_gust_response(model: GustModel, *, speed: float | np.ndarray, scale: flo
     ns = model.a.shape[1]
     hresp = np.zeros((b, c.shape[1], grids.shape[1]), dtype=complex)
     eye = np.eye(ns)
-    for s in range(b):
+    todo = np.arange(b)
+    if b >= BATCHED_MIN if batched is None else batched:
+        todo = _batched_frequency_response(model, grids, c, hresp)
+    for s in todo:
         om = grids[s]
         # unit gust at the first strip: w_g,p = exp(-i omega tau_p)
         delays, weights = _delay_groups(model, s)
@@ -624,6 +640,48 @@ def psd_gust_response(model: GustModel, *, speed: float | np.ndarray, scale: flo
     a_bar = rms.max(axis=1)
     return GustPSDResult(omega=grids, stress_response=hresp, a_bar=a_bar,
                          design_stress=us * a_bar)
+
+
+def _batched_frequency_response(model: GustModel, grids: np.ndarray, c: np.ndarray,
+                                hresp: np.ndarray) -> np.ndarray:
+    """Stress responses ``H_sigma`` of many samples by modal superposition (fills ``hresp``).
+
+    With ``A = V diag(lambda) V^-1`` (stacked ``numpy.linalg.eig``) the state response to the
+    gust groups of delays ``tau_g`` and weights ``W_g`` is
+    ``(i omega - A)^-1 B W e = V diag(1 / (i omega - lambda)) V^-1 B W e``, ``e_g =
+    exp(-i omega tau_g)``, so ``H_sigma(omega) = sum_j sum_g R_jg e_g / (i omega - lambda_j)``
+    with residues ``R = (C V_q)_j (V^-1 B W)_jg``: a few complex operations per frequency
+    instead of a linear solve. Returns the samples left to the per-sample solve (eigenvector
+    matrix not safely invertible).
+    """
+    b, ns = model.a.shape[0], model.a.shape[1]
+    nx, iq = model.n_x, int(model.rigid_body)
+    groups = [_delay_groups(model, s) for s in range(b)]
+    ng = max(d.size for d, _ in groups)
+    tau = np.zeros((b, ng))
+    wts = np.zeros((b, nx, ng))
+    for s, (d, w) in enumerate(groups):
+        tau[s, :d.size] = d
+        wts[s, :, :d.size] = w
+    lam, vec = np.linalg.eig(model.a)
+    with np.errstate(all="ignore"):
+        cond = np.linalg.cond(vec)
+    good = np.isfinite(cond) & (cond <= 1e8)
+    vec = np.where(good[:, None, None], vec, np.eye(ns))
+    g = np.linalg.solve(vec, (model.b @ wts).astype(complex))        # (B, ns, G)
+    cv = c @ vec[:, iq:nx, :]                                         # (B, S, ns)
+    nsp = c.shape[1]
+    res = (cv[:, :, :, None] * g[:, None, :, :])                      # (B, S, ns, G)
+    res = np.transpose(res, (0, 2, 1, 3)).reshape(b, ns, nsp * ng)
+    inv = 1.0 / (1j * grids[:, :, None] - lam[:, None, :])            # (B, m, ns)
+    part = np.matmul(inv, res).reshape(b, grids.shape[1], nsp, ng)    # (B, m, S, G)
+    if ng == 1 and not np.any(tau):
+        h = part[:, :, :, 0]
+    else:
+        phase = np.exp(-1j * grids[:, :, None] * tau[:, None, :])     # (B, m, G)
+        h = np.einsum("bmsg,bmg->bms", part, phase)
+    hresp[good] = np.transpose(h, (0, 2, 1))[good]
+    return np.flatnonzero(~good)
 
 
 # -- the gust case of a structural model -------------------------------------------------------

@@ -265,3 +265,55 @@ def test_time_and_frequency_domain_agree():
     # the two differ by the sampling of the input (first-order hold against the FFT's
     # trigonometric interpolation), second order in dt: 9e-5 of the peak at 1 ms
     np.testing.assert_allclose(via_fft, signed, rtol=0, atol=3e-4 * np.abs(signed).max())
+
+
+@pytest.mark.parametrize("delayed", [False, True])
+def test_batched_psd_response_matches_the_per_sample_solve(delayed, monkeypatch):
+    # varied Example 1 designs and data: the stacked eigen-decompositions (modal superposition
+    # of the frequency response) give the per-sample linear solves' a_bar; with made-up gust
+    # delays (a swept wing's penetration) the phase factors of the delay groups are exercised
+    import dataclasses
+
+    from fuzzywing import load_problem
+    from fuzzywing.analysis import gust
+    from fuzzywing.commands.loads import _params
+    from fuzzywing.structure import build_model
+
+    prob = load_problem("example1")
+    b = 9
+    rng = np.random.default_rng(5)
+    x = prob.design.x0[None, :] * (1 + 0.05 * rng.uniform(-1, 1, (b, prob.design.x0.size)))
+    params = dict(_params(prob))
+    for key in ("material.youngs_modulus", "geometry.semispan"):
+        params[key] = np.asarray(params[key], float) * (1 + 0.02 * rng.uniform(-1, 1, b))
+    model = build_model(prob, x, params)
+    seen = {}
+    plain = gust.psd_gust_response
+
+    def capture(gm, **kw):
+        seen.update(gm=gm, kw=kw)
+        return plain(gm, **kw)
+
+    monkeypatch.setattr(gust, "psd_gust_response", capture)
+    gust.gust_of_model(model, params, prob.options, model.modes(3))
+    assert b >= gust.BATCHED_MIN
+    gm, kw = seen["gm"], seen["kw"]
+    if delayed:
+        delay = np.round(rng.uniform(0, 0.02, gm.delay.shape), 3)  # a few distinct groups
+        gm = dataclasses.replace(gm, delay=delay)
+    new = plain(gm, batched=True, **kw)
+    ref = plain(gm, batched=False, **kw)
+    assert np.ptp(ref.a_bar) > 0.01 * ref.a_bar.mean()
+    np.testing.assert_allclose(new.a_bar, ref.a_bar, rtol=1e-10)
+    scale = np.abs(ref.stress_response).max(axis=2, keepdims=True)
+    assert np.all(np.abs(new.stress_response - ref.stress_response) <= 1e-10 * scale)
+
+
+def test_leading_edge_delay_of_a_swept_strip_layout():
+    # two strips of two points each, the outer strip 0.3 m further aft: its delay is 0.3 / V
+    from fuzzywing.analysis.gust import _leading_edge_delay
+
+    x = np.array([[0.0, 1.0, 0.3, 1.3]])
+    y = np.array([[1.0, 1.0, 2.0, 2.0]])
+    np.testing.assert_allclose(_leading_edge_delay(x, y, np.array([150.0])),
+                               [[0.0, 0.0, 0.002, 0.002]], rtol=1e-12)
