@@ -428,7 +428,7 @@ def one_minus_cosine_gust(s: np.ndarray, u_max: np.ndarray | float, length: np.n
 def discrete_gust_response(model: GustModel, *, speed: float | np.ndarray,
                            u_max: float | np.ndarray, gust_length: float | np.ndarray,
                            stress: StressRecovery | None = None, duration: float | None = None,
-                           n_out: int | None = None) -> GustResult:
+                           n_out: int | None = None, batched: bool | None = None) -> GustResult:
     """Response to a discrete 1-cosine gust, exact for the sampled (piecewise-linear) input.
 
     Parameters
@@ -449,6 +449,11 @@ def discrete_gust_response(model: GustModel, *, speed: float | np.ndarray,
     n_out : int, optional
         Output samples (also the hold steps of the input); default: a step of 1/60 of the
         highest mode's period and 1/200 of the gust's passage, whichever is shorter.
+    batched : bool, optional
+        Discretize and run the recursions of the whole batch together
+        (:func:`_batched_foh_response`: stacked matrix exponentials and eigen-decompositions,
+        the time loop outside and the samples inside); equal to rounding. Default: from
+        :data:`BATCHED_MIN` samples.
 
     """
     b = model.a.shape[0]
@@ -470,7 +475,21 @@ def discrete_gust_response(model: GustModel, *, speed: float | np.ndarray,
     dt = t[1] - t[0]
     nx = model.n_x
     x_out = np.zeros((b, nx, n_out))
-    for s in range(b):
+    todo = np.arange(b)
+    if b >= BATCHED_MIN if batched is None else batched:
+        groups = [_delay_groups(model, s) for s in range(b)]
+        ng = max(d.size for d, _ in groups)
+        tau = np.zeros((b, ng))
+        wts = np.zeros((b, nx, ng))
+        for s, (d, w) in enumerate(groups):
+            tau[s, :d.size] = d
+            wts[s, :, :d.size] = w
+        wg = one_minus_cosine_gust(v[:, None, None] * (t[None, None, :] - tau[:, :, None]),
+                                   um[:, None, None], lg[:, None, None])  # (B, G, k)
+        states, good = _batched_foh_response(model.a, model.b, np.matmul(wts, wg), dt)
+        x_out[good] = states[good, :nx]
+        todo = np.flatnonzero(~good)
+    for s in todo:
         delays, weights = _delay_groups(model, s)
         wg = one_minus_cosine_gust(v[s] * (t[None, :] - delays[:, None]), um[s], lg[s])
         f = weights @ wg  # (nx, k)
@@ -517,6 +536,75 @@ def _foh_response(a: np.ndarray, bmat: np.ndarray, u: np.ndarray, dt: float) -> 
         for i in range(u.shape[1] - 1):
             out[:, i + 1] = ad @ out[:, i] + drive[:, i]
     return out
+
+
+def _batched_expm(a: np.ndarray) -> np.ndarray:
+    """:func:`~fuzzywing.analysis._dynamics.expm_small` of stacked matrices ``a`` (B, n, n).
+
+    Each matrix keeps its own scaling ``2^-s`` (the same as the single-matrix routine); the
+    squarings run over the batch with a mask.
+    """
+    norm = np.abs(a).sum(axis=1).max(axis=1)  # 1-norm of each matrix
+    with np.errstate(divide="ignore"):
+        sc = np.where(norm > 0.5, np.ceil(np.log2(np.where(norm > 0, norm, 1.0) / 0.5)), 0.0)
+    sc = np.maximum(sc, 0.0).astype(int)
+    x = a / (2.0 ** sc)[:, None, None]
+    n = a.shape[1]
+    out = np.broadcast_to(np.eye(n), a.shape).copy()
+    for k in range(18, 0, -1):
+        out = np.eye(n) + (x @ out) / k
+    for i in range(int(sc.max(initial=0))):
+        more = sc > i
+        out[more] = out[more] @ out[more]
+    return out
+
+
+def _batched_foh_response(a: np.ndarray, bmat: np.ndarray, u: np.ndarray, dt: float
+                          ) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_foh_response` of a batch: states (B, ns, k) and the samples it solved (B,).
+
+    The first-order-hold matrices of every sample come from :func:`_batched_expm`; the step
+    matrix is diagonalized by a stacked ``numpy.linalg.eig`` and each eigen-coordinate (one of
+    each complex pair) runs ``xi_{k+1} = lambda xi_k + d_k`` in a time loop over the batch.
+    Samples whose eigenvector matrix is not safely invertible are marked for the per-sample
+    routine.
+    """
+    b, ns, m = bmat.shape
+    big = np.zeros((b, ns + 2 * m, ns + 2 * m))
+    big[:, :ns, :ns] = a * dt
+    big[:, :ns, ns:ns + m] = bmat * dt
+    big[:, ns:ns + m, ns + m:] = np.eye(m)
+    e = _batched_expm(big)
+    ad = e[:, :ns, :ns]
+    g2 = e[:, :ns, ns + m:]
+    g1 = e[:, :ns, ns:ns + m] - g2
+    lam, vec = np.linalg.eig(ad)
+    with np.errstate(all="ignore"):
+        cond = np.linalg.cond(vec)
+    good = np.isfinite(cond) & (cond <= 1e8)
+    vec = np.where(good[:, None, None], vec, np.eye(ns))
+    lam = np.where(good[:, None], lam, 0.0)
+    keep = lam.imag >= 0.0
+    nk = int(keep.sum(axis=1).max())
+    order = np.argsort(~keep, axis=1, kind="stable")[:, :nk]
+    kmask = np.take_along_axis(keep, order, axis=1)
+    lamk = np.where(kmask, np.take_along_axis(lam, order, axis=1), 0.0)
+    vin0 = np.take_along_axis(np.linalg.solve(vec, g1.astype(complex)), order[:, :, None], 1)
+    vin1 = np.take_along_axis(np.linalg.solve(vec, g2.astype(complex)), order[:, :, None], 1)
+    drive = (np.matmul(vin0, u[:, :, :-1].astype(complex))
+             + np.matmul(vin1, u[:, :, 1:].astype(complex))) * kmask[:, :, None]  # (B, nk, k-1)
+    drive = np.ascontiguousarray(np.transpose(drive, (2, 0, 1)))
+    xi = np.zeros((b, nk), dtype=complex)
+    hist = np.zeros((u.shape[2], b, nk), dtype=complex)
+    for step in range(u.shape[2] - 1):
+        np.multiply(lamk, xi, out=xi)
+        xi += drive[step]
+        hist[step + 1] = xi
+    weight = np.where(lamk.imag > 0.0, 2.0, 1.0) * kmask
+    vw = np.take_along_axis(vec, order[:, None, :], axis=2) * weight[:, None, :]
+    hist = np.transpose(hist, (1, 2, 0))  # (B, nk, k)
+    states = np.matmul(vw.real, hist.real) - np.matmul(vw.imag, hist.imag)
+    return states, good
 
 
 @dataclass(frozen=True)

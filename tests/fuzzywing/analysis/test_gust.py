@@ -317,3 +317,43 @@ def test_leading_edge_delay_of_a_swept_strip_layout():
     y = np.array([[1.0, 1.0, 2.0, 2.0]])
     np.testing.assert_allclose(_leading_edge_delay(x, y, np.array([150.0])),
                                [[0.0, 0.0, 0.002, 0.002]], rtol=1e-12)
+
+
+@pytest.mark.parametrize("options", [{}, {"gust_aero": "quasi_steady", "gust_modes": 2}])
+def test_batched_discrete_gust_matches_the_per_sample_recursions(options, monkeypatch):
+    # varied Example 1 samples: stacked matrix exponentials, eigen-decompositions and the time
+    # loop over the batch give the per-sample histories and peaks
+    from fuzzywing import load_problem
+    from fuzzywing.analysis import gust
+    from fuzzywing.commands.loads import _params
+    from fuzzywing.structure import build_model
+
+    prob = load_problem("example1")
+    b = 9
+    rng = np.random.default_rng(6)
+    x = prob.design.x0[None, :] * (1 + 0.05 * rng.uniform(-1, 1, (b, prob.design.x0.size)))
+    params = dict(_params(prob))
+    for key in ("material.youngs_modulus", "geometry.semispan"):
+        params[key] = np.asarray(params[key], float) * (1 + 0.02 * rng.uniform(-1, 1, b))
+    model = build_model(prob, x, params)
+    opts = {**prob.options, **options}
+    modes = model.modes(3)
+    assert b >= gust.BATCHED_MIN
+    new = gust.gust_of_model(model, params, opts, modes).discrete
+    monkeypatch.setattr(gust, "BATCHED_MIN", 10**9)
+    ref = gust.gust_of_model(model, params, opts, modes).discrete
+    assert np.ptp(ref.max_stress) > 0.01 * ref.max_stress.mean()
+    np.testing.assert_allclose(new.max_stress, ref.max_stress, rtol=1e-10)
+    assert np.abs(new.modal - ref.modal).max() <= 1e-10 * np.abs(ref.modal).max()
+
+
+def test_batched_matrix_exponential_matches_the_single_matrix_routine():
+    # matrices of very different norms (different scalings 2^-s) in one stack
+    from fuzzywing.analysis._dynamics import expm_small
+    from fuzzywing.analysis.gust import _batched_expm
+
+    rng = np.random.default_rng(7)
+    a = rng.normal(size=(4, 5, 5)) * np.array([0.01, 1.0, 30.0, 0.0])[:, None, None]
+    out = _batched_expm(a)
+    for i in range(4):
+        np.testing.assert_allclose(out[i], expm_small(a[i]), rtol=1e-12, atol=1e-14)
