@@ -37,8 +37,9 @@ from fuzzywing.exceptions import DomainError
 
 __all__ = ["batched_locked_taxi"]
 
-#: Samples per sub-batch (bounds the work arrays: about 1 kB per sample and step chunk).
-SUB_BATCH = 2048
+#: Samples per sub-batch (larger ones stream their per-chunk arrays through memory, smaller
+#: ones pay the per-step overhead of the time loop more often).
+SUB_BATCH = 512
 #: Steps per chunk of the time loop (a chunk's start state is stored for the second visit).
 CHUNK = 64
 #: Chunks of largest bound per sample at which the exact stress gives the lower bound.
@@ -128,26 +129,39 @@ class _SubBatch:
         long innermost axis (numpy's loops are slow over an innermost axis of a few entries).
         """
         u = rr[:, :, :-1] + rr[:, :, 1:]
-        vin = self.vin[rows]
-        nb, nk = vin.shape[0], vin.shape[1]
-        steps = u.shape[2]
-        u0 = np.repeat(np.ascontiguousarray(u[:, 0, :].T, dtype=complex), nk, axis=1)
-        u1 = np.repeat(np.ascontiguousarray(u[:, 1, :].T, dtype=complex), nk, axis=1)
-        drive = u0 * vin[:, :, 0].reshape(1, -1)                         # (L, b' nk)
-        drive += u1 * vin[:, :, 1].reshape(1, -1)
-        drive = drive.reshape(steps, nb, nk)
         lam = self.lam[rows]
-        out = np.empty(drive.shape, dtype=complex)
+        steps = u.shape[2]
+        if not np.any(u):  # on the flat: free motion (most of a run after the feature)
+            out = np.empty((steps,) + xi.shape, dtype=complex)
+            for step in range(steps):
+                np.multiply(lam, xi, out=xi)
+                out[step] = xi
+            return np.transpose(out.view(float), (1, 2, 0))
+        vin = self.vin[rows]
+        v0 = np.ascontiguousarray(vin[:, :, 0])
+        v1 = np.ascontiguousarray(vin[:, :, 1])
+        # the drive is formed inside the loop: per step the arrays (b', nk) stay in cache,
+        # where a (L, b', nk) drive array would stream through memory
+        u0 = np.ascontiguousarray(u[:, 0, :].T, dtype=complex)[:, :, None]  # (L, b', 1)
+        u1 = np.ascontiguousarray(u[:, 1, :].T, dtype=complex)[:, :, None]
+        out = np.empty((steps,) + xi.shape, dtype=complex)
+        tmp = np.empty_like(xi)
         for step in range(steps):
             np.multiply(lam, xi, out=xi)
-            xi += drive[step]
+            np.multiply(v0, u0[step], out=tmp)
+            xi += tmp
+            np.multiply(v1, u1[step], out=tmp)
+            xi += tmp
             out[step] = xi
         return np.transpose(out.view(float), (1, 2, 0))
 
     def outputs(self, y: np.ndarray, rr: np.ndarray, rows: np.ndarray | slice = slice(None)
                 ) -> np.ndarray:
         """Modal coordinates, tire and oleo force increments (b', n+4, L) of states ``y``."""
-        return np.matmul(self.gout[rows], y) + np.matmul(self.dout[rows], rr[:, :, 1:])
+        out = np.matmul(self.gout[rows], y)
+        if np.any(rr[:, :, 1:]):
+            out += np.matmul(self.dout[rows], rr[:, :, 1:])
+        return out
 
 
 def batched_locked_taxi(*, ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: np.ndarray,

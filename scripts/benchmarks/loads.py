@@ -4,7 +4,8 @@ The beam model and its modes are built once (as the kernel does before the load 
 timed is landing (solve_ivp with events, exact flight phase), taxiing (18,000 trapezoidal steps of
 0.002 s over the default 1-cosine bump, the bounded stress search) and gust (1-cosine gust in
 the time domain and the von Karman PSD), the way the registered analyses call them. Target:
-<= 50 ms for the three. Measured in this process and in a child process with
+<= 50 ms for the three. Also the three cases for a batch of 10,000 varied Example 1 samples
+through ``fuzzywing.analyze`` (target <= 10 s). Measured in this process and in a child process with
 ``OPENBLAS_NUM_THREADS=1`` (on a shared 2-core machine threaded BLAS contends with other
 processes); wall and CPU time, the minimum over the repeats.
 """
@@ -61,6 +62,46 @@ def _measure() -> dict[str, float | int]:
     return out
 
 
+#: Samples of the batched figure (``LOADS_BATCH`` in the environment overrides it).
+BATCH = 10_000
+
+
+def _measure_batch(b: int) -> dict[str, float | int]:
+    """Wall time of each load case through ``fuzzywing.analyze`` for ``b`` Example 1 samples.
+
+    Designs uniformly within +-5 % of the initial design, the material and geometry data and
+    the gear data within +-2 % (seeded). Each case is timed as ``analyze(..., analyses=[case])``
+    less the modal analysis it requires (timed alone on the same batch).
+    """
+    import numpy as np
+
+    import fuzzywing as fw
+
+    problem = fw.load_problem("example1")
+    rng = np.random.default_rng(2026)
+    x0 = problem.design.x0
+    x = x0[None, :] * (1 + 0.05 * rng.uniform(-1, 1, (b, x0.size)))
+    keys = ("material.youngs_modulus", "geometry.semispan", "taxi.main_tire_stiffness",
+            "taxi.nose_tire_stiffness", "taxi.main_static_force", "landing.gear_station")
+    params = {k: problem.params[k].value * (1 + 0.02 * rng.uniform(-1, 1, b)) for k in keys}
+    fw.analyze(problem, x=x[:2], params={k: v[:2] for k, v in params.items()},
+               analyses=["modal"])  # imports and caches
+    w0 = time.perf_counter()
+    fw.analyze(problem, x=x, params=params, analyses=["modal"])
+    modal = time.perf_counter() - w0
+    out: dict[str, float | int] = {"batch_samples": b, "batch_modal_seconds": round(modal, 2)}
+    total = 0.0
+    for case in ("landing", "taxiing", "gust"):
+        w0 = time.perf_counter()
+        fw.analyze(problem, x=x, params=params, analyses=[case])
+        wall = max(time.perf_counter() - w0 - modal, 0.0)
+        out[f"batch_{case}_seconds"] = round(wall, 2)
+        out[f"batch_{case}_ms_per_sample"] = round(1e3 * wall / b, 3)
+        total += wall
+    out[f"batch_{b}_seconds"] = round(total, 2)
+    return out
+
+
 def run() -> dict[str, float | int | str]:
     figures: dict[str, float | int | str] = dict(_measure())
     env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1",
@@ -77,6 +118,8 @@ def run() -> dict[str, float | int | str]:
     else:
         figures["blas1_error"] = proc.stderr.strip().splitlines()[-1] if proc.stderr else "failed"
     figures["target_ms"] = 50
+    figures.update(_measure_batch(int(os.environ.get("LOADS_BATCH", BATCH))))
+    figures["batch_target_seconds"] = 10
     return figures
 
 
