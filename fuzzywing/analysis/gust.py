@@ -62,6 +62,7 @@ from fuzzywing.analysis._dynamics import (
     expm_small,
     half_airplane_mass,
     linear_recursion,
+    max_stress,
     modal_basis,
     modal_data,
     stress_history,
@@ -113,6 +114,8 @@ _ISA_TROPOPAUSE = 11000.0  # [m]
 #: Smallest batch whose PSD responses come from the stacked eigen-decompositions (a single
 #: design keeps the direct solve).
 BATCHED_MIN = 8
+#: Time samples per call of the stress recovery on the discrete gust's history.
+_STRESS_CHUNK = 64
 
 
 def isa(altitude: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
@@ -248,18 +251,15 @@ def _leading_edge_delay(x: np.ndarray, y: np.ndarray, speed: np.ndarray) -> np.n
     A strip is the set of points within a spanwise tolerance of the point (half the mean spacing
     of the points' stations); delays are relative to the first point reached.
     """
-    x = np.asarray(x, dtype=float)
-    y = np.asarray(y, dtype=float)
-    ptp = np.ptp(y, axis=1)
-    with np.errstate(divide="ignore"):
-        tol = np.where(ptp > 0, 0.5 * ptp / max(np.sqrt(y.shape[1]), 1.0), np.inf)
-    xle = np.empty_like(x)
-    step = max(1, 4_000_000 // max(y.shape[1] ** 2, 1))  # samples per block of (P, P) arrays
-    for lo in range(0, x.shape[0], step):
-        sl = slice(lo, lo + step)
-        near = np.abs(y[sl, :, None] - y[sl, None, :]) <= tol[sl, None, None]  # (b, P, P)
-        xle[sl] = np.where(near, x[sl, None, :], np.inf).min(axis=2)
-    return (xle - xle.min(axis=1, keepdims=True)) / np.asarray(speed, dtype=float)[:, None]
+    out = np.zeros_like(x)
+    for s in range(x.shape[0]):
+        ys = y[s]
+        ptp = float(np.ptp(ys))
+        tol = 0.5 * ptp / max(np.sqrt(ys.size), 1.0) if ptp > 0 else np.inf
+        near = np.abs(ys[:, None] - ys[None, :]) <= tol
+        xle = np.where(near, x[s][None, :], np.inf).min(axis=1)
+        out[s] = (xle - xle.min()) / speed[s]
+    return out
 
 
 def gust_model(
@@ -405,7 +405,8 @@ class GustResult:
     modal : ndarray (B, n, k)
         Modal coordinates [kg^(1/2) m].
     stress : ndarray (B, k)
-        Stress magnitude [Pa]. max_stress : ndarray (B,) its maximum over time [Pa].
+        Stress magnitude [Pa] (``None`` without ``keep_stress``). max_stress : ndarray (B,)
+        its maximum over time [Pa].
 
     """
 
@@ -413,7 +414,7 @@ class GustResult:
     gust_velocity: np.ndarray
     plunge: np.ndarray
     modal: np.ndarray
-    stress: np.ndarray
+    stress: np.ndarray | None
     max_stress: np.ndarray
 
 
@@ -428,7 +429,8 @@ def one_minus_cosine_gust(s: np.ndarray, u_max: np.ndarray | float, length: np.n
 def discrete_gust_response(model: GustModel, *, speed: float | np.ndarray,
                            u_max: float | np.ndarray, gust_length: float | np.ndarray,
                            stress: StressRecovery | None = None, duration: float | None = None,
-                           n_out: int | None = None, batched: bool | None = None) -> GustResult:
+                           n_out: int | None = None, batched: bool | None = None,
+                           keep_stress: bool = True) -> GustResult:
     """Response to a discrete 1-cosine gust, exact for the sampled (piecewise-linear) input.
 
     Parameters
@@ -454,6 +456,10 @@ def discrete_gust_response(model: GustModel, *, speed: float | np.ndarray,
         (:func:`_batched_foh_response`: stacked matrix exponentials and eigen-decompositions,
         the time loop outside and the samples inside); equal to rounding. Default: from
         :data:`BATCHED_MIN` samples.
+    keep_stress : bool
+        Return the stress history; if false (and ``stress`` is a callable), only its maximum
+        is found, exactly, by the bounded search of
+        :func:`~fuzzywing.analysis._dynamics.max_stress`, and ``stress`` is ``None``.
 
     """
     b = model.a.shape[0]
@@ -497,11 +503,20 @@ def discrete_gust_response(model: GustModel, *, speed: float | np.ndarray,
         x_out[s] = states[:nx]
     rigid = model.rigid_body
     q = x_out[:, int(rigid):, :]
-    sig = np.zeros((b, n_out)) if stress is None else stress_history(stress, q)
+    sig: np.ndarray | None
+    if stress is None:
+        sig = np.zeros((b, n_out))
+        peak = sig.max(axis=1)
+    elif not keep_stress and callable(stress):
+        sig, peak = None, max_stress(stress, q)
+    else:  # in time chunks: the structural model's work arrays stay small for large batches
+        sig = np.concatenate([stress_history(stress, q[:, :, i:i + _STRESS_CHUNK])
+                              for i in range(0, n_out, _STRESS_CHUNK)], axis=1)
+        peak = sig.max(axis=1)
     wg0 = one_minus_cosine_gust(v[:, None] * t[None, :], um[:, None], lg[:, None])
     return GustResult(t=np.broadcast_to(t, (b, n_out)).copy(), gust_velocity=wg0,
                       plunge=x_out[:, 0, :] if rigid else np.zeros((b, n_out)), modal=q,
-                      stress=sig, max_stress=sig.max(axis=1))
+                      stress=sig, max_stress=peak)
 
 
 def _delay_groups(model: GustModel, s: int) -> tuple[np.ndarray, np.ndarray]:
@@ -802,7 +817,8 @@ class GustCase:
 
 
 def gust_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str, Any],
-                  modes: Any = None, n_out: int | None = None) -> GustCase:
+                  modes: Any = None, n_out: int | None = None,
+                  keep_stress: bool = True) -> GustCase:
     """Run both gust approaches of ``[gust]`` on a structural model (B samples).
 
     The air data are the standard atmosphere's at ``gust.altitude``; the speed is
@@ -823,6 +839,8 @@ def gust_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str, A
         Precomputed modes.
     n_out : int, optional
         Output times of the discrete gust (default: see :func:`discrete_gust_response`).
+    keep_stress : bool
+        Keep the discrete gust's stress history (see :func:`discrete_gust_response`).
 
     Returns
     -------
@@ -849,7 +867,8 @@ def gust_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str, A
     length = batch_param("gust.length_chords", params["gust.length_chords"], b,
                          positive=True) * mac
     disc = discrete_gust_response(gm, speed=speed, u_max=params["gust.max_velocity"],
-                                  gust_length=length, stress=basis.stress, n_out=n_out)
+                                  gust_length=length, stress=basis.stress, n_out=n_out,
+                                  keep_stress=keep_stress)
     psd = psd_gust_response(gm, speed=speed, scale=params["gust.turbulence_scale"],
                             intensity=params["gust.design_intensity"],
                             stress_coeff=basis.signed_stress_coefficients())
@@ -863,7 +882,8 @@ def gust_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str, A
 def gust_analysis(ctx: AnalysisContext) -> dict[str, np.ndarray]:
     """Gust of ``[gust]``: the larger of the discrete-gust and power-spectral stresses."""
     case = gust_of_model(ctx.model, ctx.params, ctx.options,
-                         modes=ctx.modes(int(ctx.options.get("gust_modes", 1))))
+                         modes=ctx.modes(int(ctx.options.get("gust_modes", 1))),
+                         keep_stress=False)
     ctx.store["gust"] = case
     return {"stress_gust": np.maximum(case.discrete.max_stress, case.psd.design_stress),
             "stress_gust_discrete": case.discrete.max_stress,
