@@ -266,7 +266,7 @@ def batched_locked_taxi(*, ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: 
     # -- the samples the locked solution does not fit: per-sample path, full histories --------
     hist: dict[int, np.ndarray] = {}
     converged = True
-    for sidx in np.flatnonzero(fallback):
+    for sidx in np.flatnonzero(fallback).tolist():
         r_s = _runway_chunk(profile, v[sidx:sidx + 1], dist[sidx:sidx + 1], t)[0]
         x_s, tire_s, _, locked[sidx], stepped[sidx], conv = simulate(int(sidx), r_s)
         converged = converged and conv

@@ -495,7 +495,7 @@ def discrete_gust_response(model: GustModel, *, speed: float | np.ndarray,
         states, good = _batched_foh_response(model.a, model.b, np.matmul(wts, wg), dt)
         x_out[good] = states[good, :nx]
         todo = np.flatnonzero(~good)
-    for s in todo:
+    for s in todo.tolist():
         delays, weights = _delay_groups(model, s)
         wg = one_minus_cosine_gust(v[s] * (t[None, :] - delays[:, None]), um[s], lg[s])
         f = weights @ wg  # (nx, k)
@@ -723,7 +723,7 @@ def psd_gust_response(model: GustModel, *, speed: float | np.ndarray, scale: flo
     todo = np.arange(b)
     if b >= BATCHED_MIN if batched is None else batched:
         todo = _batched_frequency_response(model, grids, c, hresp)
-    for s in todo:
+    for s in todo.tolist():
         om = grids[s]
         # unit gust at the first strip: w_g,p = exp(-i omega tau_p)
         delays, weights = _delay_groups(model, s)
