@@ -56,6 +56,7 @@ from fuzzywing.analysis._dynamics import (
     rigid_modal_mass,
     stress_history,
 )
+from fuzzywing.analysis._dynamics import max_stress as _max_stress
 from fuzzywing.analysis.registry import AnalysisContext, register_analysis
 from fuzzywing.exceptions import DomainError
 from fuzzywing.units import G0
@@ -73,6 +74,16 @@ __all__ = [
 #: tire force sets the landing stress and is cheap to resolve.
 _RTOL = 1e-6
 _ATOL_SCALE = 1e-10
+#: From this many samples on, the batch is integrated together (:func:`_integrate_batched`).
+BATCHED_MIN = 8
+#: Samples per sub-batch of the batched path (each sub-batch has its own common step).
+SUB_BATCH = 2048
+#: Largest ``h * omega_max`` of the batched path's common RK4 step (``omega_max`` the highest
+#: frequency of the system linearized on the tire): the smooth-part error of classical RK4 is
+#: ``O((h omega)^4)`` per unit time, ~1e-8 relative here, below the reference's 1e-6.
+_H_OMEGA = 0.03
+#: RK4 sub-steps of the batched path's steps that begin or end at a kink of the tire law.
+_KINK_SUBSTEPS = 8
 
 
 @dataclass(frozen=True)
@@ -91,8 +102,8 @@ class LandingResult:
         Rigid heave increment ``zeta`` relative to the steady descent [m].
     modal : ndarray, shape (B, n, k)
         Modal coordinate increments ``dq`` [kg^(1/2) m].
-    stress : ndarray, shape (B, k)
-        Stress magnitude of the elastic increment [Pa].
+    stress : ndarray, shape (B, k), or None
+        Stress magnitude of the elastic increment [Pa] (``None`` without ``keep_stress``).
     max_stress : ndarray, shape (B,)
         Maximum of ``stress`` over time [Pa] (the landing stress of Eq. (6)).
     max_tire_deflection : ndarray, shape (B,)
@@ -171,6 +182,9 @@ def landing_response(
     damping: float | np.ndarray = 0.0,
     gravity: float = G0,
     n_out: int = 601,
+    batched: bool | None = None,
+    rtol: float = _RTOL,
+    keep_stress: bool = True,
 ) -> LandingResult:
     """Integrate a landing impact of rigid heave + ``n`` wing modes on a nonlinear tire.
 
@@ -208,6 +222,16 @@ def landing_response(
         Acceleration of gravity [m/s^2].
     n_out : int
         Number of output times over the duration.
+    batched : bool, optional
+        Integrate the whole batch together by fixed-step RK4 (:func:`_integrate_batched`)
+        instead of ``solve_ivp`` per sample (the reference). Default: batched from
+        :data:`BATCHED_MIN` samples on.
+    rtol : float
+        Relative tolerance of the per-sample reference path (``solve_ivp``) [-].
+    keep_stress : bool
+        Form the stress history. Without it, ``stress`` is ``None`` and the maximum stress of
+        a callable recovery is found by the exact bounded search of
+        :func:`~fuzzywing.analysis._dynamics.max_stress` (the same value from few evaluations).
 
     Returns
     -------
@@ -250,6 +274,8 @@ def landing_response(
         raise DomainError("n_out must be at least 2", quantity="n_out")
 
     k_out = n_out
+    if not rtol > 0.0:
+        raise DomainError("rtol must be positive", quantity="rtol")
     t_all = np.zeros((b, k_out))
     x_all = np.zeros((b, n + 1, k_out))
     d_all = np.zeros((b, k_out))
@@ -257,30 +283,50 @@ def landing_response(
     nfev = 0
     ok = True
     message = "ok"
-    for s in range(b):
-        res = _integrate_one(mg[s], om[s], zeta[s], bvec[s], alpha[s], beta[s], vv[s],
-                             (lf[s] - 1.0) * gravity, np.cos(theta[s]), dur[s], k_out)
-        t_all[s], x_all[s], d_all[s], dmax[s], nf, ok_s, msg = res
-        nfev += nf
-        if not ok_s:
-            ok, message = False, msg
+    if b >= BATCHED_MIN if batched is None else batched:
+        for lo in range(0, b, SUB_BATCH):
+            sl = slice(lo, min(lo + SUB_BATCH, b))
+            res_b = _integrate_batched(mg[sl], om[sl], zeta[sl], bvec[sl], alpha[sl], beta[sl],
+                                       vv[sl], (lf[sl] - 1.0) * gravity, np.cos(theta[sl]),
+                                       dur[sl], k_out)
+            t_all[sl], x_all[sl], d_all[sl], dmax[sl], nf = res_b
+            nfev += nf
+        if not (np.all(np.isfinite(x_all)) and np.all(np.isfinite(dmax))):
+            ok, message = False, "the batched integration produced non-finite values"
+    else:
+        for s in range(b):
+            res = _integrate_one(mg[s], om[s], zeta[s], bvec[s], alpha[s], beta[s], vv[s],
+                                 (lf[s] - 1.0) * gravity, np.cos(theta[s]), dur[s], k_out,
+                                 rtol)
+            t_all[s], x_all[s], d_all[s], dmax[s], nf, ok_s, msg = res
+            nfev += nf
+            if not ok_s:
+                ok, message = False, msg
     cos_t = np.cos(theta)
     force = alpha[:, None] * np.maximum(d_all, 0.0) ** beta[:, None] * cos_t[:, None]
     q = x_all[:, 1:, :]
+    sig: np.ndarray | None
     if stress is None or n == 0:
         sig = np.zeros((b, k_out))
-    else:
+        smax = sig.max(axis=1)
+    elif keep_stress:
         sig = stress_history(stress, q)
+        smax = sig.max(axis=1)
+    else:
+        sig, smax = None, _max_stress(stress, q)
+    if not keep_stress:
+        sig = None
     return LandingResult(
         t=t_all, tire_force=force, tire_deflection=np.maximum(d_all, 0.0), heave=x_all[:, 0, :],
-        modal=q, stress=sig, max_stress=sig.max(axis=1), max_tire_deflection=dmax,
+        modal=q, stress=sig, max_stress=smax, max_tire_deflection=dmax,
         max_tire_force=alpha * dmax**beta * cos_t, ground_distance=vh[:, None] * t_all,
         nfev=nfev, success=ok, message=message)
 
 
 def _integrate_one(mg: np.ndarray, om: np.ndarray, zeta: float, bvec: np.ndarray, alpha: float,
                    beta: float, vv: float, a0: float, cos_t: float, duration: float,
-                   k_out: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, int, bool, str]:
+                   k_out: int, rtol: float = _RTOL
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, int, bool, str]:
     """One sample: contact phases by ``solve_ivp`` with events, flight phases exactly.
 
     In the air the system is linear and unforced, so it is advanced by the matrix exponential
@@ -335,11 +381,11 @@ def _integrate_one(mg: np.ndarray, om: np.ndarray, zeta: float, bvec: np.ndarray
     nfev = 0
     # scale of the displacements for the absolute tolerance: the rigid-mass energy balance
     scale = max(tire_deflection_energy(mg[0, 0], vv, alpha, beta), 1e-12)
-    atol = _ATOL_SCALE * scale
+    atol = _ATOL_SCALE * scale * rtol / _RTOL
     max_phases = 32  # a bouncing gear re-contacts a few times in 0.3 s; guard against chatter
     for _ in range(max_phases):
         # -- on the tire (delta = 0 and growing at t0) ------------------------------------------
-        sol = solve_ivp(rhs, (t0, duration), y, method="RK45", rtol=_RTOL, atol=atol,
+        sol = solve_ivp(rhs, (t0, duration), y, method="RK45", rtol=rtol, atol=atol,
                         events=[lift_off, peak], dense_output=True)
         nfev += sol.nfev
         if not sol.success:
@@ -387,6 +433,190 @@ def _integrate_one(mg: np.ndarray, om: np.ndarray, zeta: float, bvec: np.ndarray
     return t_out, x_out, d_out, max(dmax, float(d_out.max())), nfev, True, "ok"
 
 
+# -- the batched path ----------------------------------------------------------------------------
+
+
+def _hermite(d0: np.ndarray, m0: np.ndarray, d1: np.ndarray, m1: np.ndarray, h: np.ndarray
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Coefficients ``p(s) = a s^3 + b s^2 + c s + d`` of the cubic Hermite interpolant on a step.
+
+    ``s`` in [0, 1] is the fraction of the step ``h`` [s]; ``d0, d1`` are the end values and
+    ``m0, m1`` the end slopes (per second).
+    """
+    c = h * m0
+    hm1 = h * m1
+    return 2.0 * d0 - 2.0 * d1 + c + hm1, -3.0 * d0 + 3.0 * d1 - 2.0 * c - hm1, c, d0
+
+
+def _bisect(fun: Any, n: int, iterations: int = 30) -> np.ndarray:
+    """Root in [0, 1] of ``fun`` by bisection, vectorized over ``n`` brackets.
+
+    ``fun(0) >= 0 >= fun(1)`` (the caller normalizes the sign).
+    """
+    lo = np.zeros(n)
+    hi = np.ones(n)
+    for _ in range(iterations):
+        mid = 0.5 * (lo + hi)
+        pos = fun(mid) > 0.0
+        lo = np.where(pos, mid, lo)
+        hi = np.where(pos, hi, mid)
+    return 0.5 * (lo + hi)
+
+
+class _Batch:
+    """The equations of motion of several samples, as arrays with the batch axis first."""
+
+    def __init__(self, amat: np.ndarray, gvec: np.ndarray, bvec: np.ndarray, alpha: np.ndarray,
+                 beta: np.ndarray, vv: np.ndarray, a0: np.ndarray, cos_t: np.ndarray) -> None:
+        self.amat, self.gvec, self.bvec = amat, gvec, bvec
+        self.alpha, self.beta, self.vv, self.a0, self.cos_t = alpha, beta, vv, a0, cos_t
+        self.n1 = bvec.shape[1]
+
+    def sub(self, idx: np.ndarray) -> _Batch:
+        return _Batch(self.amat[idx], self.gvec[idx], self.bvec[idx], self.alpha[idx],
+                      self.beta[idx], self.vv[idx], self.a0[idx], self.cos_t[idx])
+
+    def compression(self, t: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Tire compression ``delta`` [m] (negative in the air)."""
+        bx = np.einsum("bi,bi->b", self.bvec, y[:, :self.n1])
+        return self.cos_t * (self.vv * t - 0.5 * self.a0 * t * t - bx)
+
+    def compression_rate(self, t: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """``d delta / dt`` [m/s]."""
+        bv = np.einsum("bi,bi->b", self.bvec, y[:, self.n1:])
+        return self.cos_t * (self.vv - self.a0 * t - bv)
+
+    def rhs(self, t: np.ndarray, y: np.ndarray, contact: np.ndarray) -> np.ndarray:
+        d = np.where(contact, self.compression(t, y), 0.0)
+        f = self.alpha * np.maximum(d, 0.0) ** self.beta
+        return np.einsum("bij,bj->bi", self.amat, y) + self.gvec * f[:, None]
+
+    def rk4(self, t: np.ndarray, y: np.ndarray, h: np.ndarray, contact: np.ndarray
+            ) -> np.ndarray:
+        """One classical Runge-Kutta step of length ``h`` (B,) [s] in a fixed contact state."""
+        hc = h[:, None]
+        k1 = self.rhs(t, y, contact)
+        k2 = self.rhs(t + 0.5 * h, y + 0.5 * hc * k1, contact)
+        k3 = self.rhs(t + 0.5 * h, y + 0.5 * hc * k2, contact)
+        k4 = self.rhs(t + h, y + hc * k3, contact)
+        return y + hc / 6.0 * (k1 + 2.0 * (k2 + k3) + k4)
+
+    def rk4_fine(self, t: np.ndarray, y: np.ndarray, h: np.ndarray, contact: np.ndarray
+                 ) -> np.ndarray:
+        """``_KINK_SUBSTEPS`` RK4 steps over ``h``: a step ending or starting at a kink.
+
+        The force ``alpha delta^beta`` is not smooth where ``delta = 0``, so RK4's error on a
+        step touching it is of order ``h^(beta+1)`` rather than ``h^5``; the sub-steps reduce it.
+        """
+        hs = h / _KINK_SUBSTEPS
+        for i in range(_KINK_SUBSTEPS):
+            y = self.rk4(t + i * hs, y, hs, contact)
+        return y
+
+
+def _integrate_batched(mg: np.ndarray, om: np.ndarray, zeta: np.ndarray, bvec: np.ndarray,
+                       alpha: np.ndarray, beta: np.ndarray, vv: np.ndarray, a0: np.ndarray,
+                       cos_t: np.ndarray, duration: np.ndarray, k_out: int
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+    """All samples together: classical RK4 with a common step, contact states by masks.
+
+    Time runs in the outer loop, the samples are the leading axis of every array. The step is
+    common in the time normalized by each sample's duration: ``m_sub`` steps per output
+    interval, ``m_sub`` the smallest for which ``h * omega_max <= _H_OMEGA`` holds for the
+    fastest sample (``omega_max`` the highest frequency of the system linearized on the tire at
+    twice the rigid-mass compression). A step in which a sample's tire leaves the ground or
+    touches it again is redone in two parts meeting at the crossing (the root of the cubic
+    Hermite interpolant of the compression through the trial step), so that, as in the
+    reference, no step straddles the kink of the tire law. The peak compression of a step whose
+    compression rate turns from positive to negative is the maximum of that interpolant.
+
+    Returns the output times (B, k), coordinates (B, n+1, k), compressions (B, k), the peak
+    compressions (B,) and the number of right-hand-side evaluations (per sample, summed).
+    """
+    b, n1 = bvec.shape
+    minv = np.linalg.inv(mg)
+    kk = np.zeros((b, n1))
+    kk[:, 1:] = om**2
+    cc = np.zeros((b, n1))
+    cc[:, 1:] = 2.0 * zeta[:, None] * om
+    amat = np.zeros((b, 2 * n1, 2 * n1))
+    amat[:, :n1, n1:] = np.eye(n1)
+    amat[:, n1:, :n1] = -minv * kk[:, None, :]
+    amat[:, n1:, n1:] = -minv * cc[:, None, :]
+    gvec = np.zeros((b, 2 * n1))
+    gvec[:, n1:] = np.einsum("bij,bj->bi", minv, bvec) * cos_t[:, None]
+    eq = _Batch(amat, gvec, bvec, alpha, beta, vv, a0, cos_t)
+
+    # the common step: highest frequency on the tire, linearized at twice the rigid compression
+    d_ref = 2.0 * np.array([tire_deflection_energy(mg[s, 0, 0], vv[s], alpha[s], beta[s])
+                            for s in range(b)])
+    k_tire = alpha * beta * d_ref ** (beta - 1.0) * cos_t**2
+    kmat = np.zeros((b, n1, n1))
+    kmat[:, np.arange(n1), np.arange(n1)] = kk
+    kmat += k_tire[:, None, None] * np.einsum("bi,bj->bij", bvec, bvec)
+    w2 = np.linalg.eigvals(minv @ kmat).real.max(axis=1)
+    om_max = np.sqrt(np.maximum(w2, 0.0))
+    m_sub = max(1, int(np.ceil(np.max(duration * om_max) / ((k_out - 1) * _H_OMEGA))))
+    n_steps = (k_out - 1) * m_sub
+    h = duration / n_steps
+
+    t_out = np.linspace(0.0, 1.0, k_out)[None, :] * duration[:, None]
+    x_out = np.zeros((b, n1, k_out))
+    d_out = np.zeros((b, k_out))
+    y = np.zeros((b, 2 * n1))
+    contact = np.ones(b, dtype=bool)  # delta = 0 and growing at touchdown
+    t = np.zeros(b)
+    d0 = np.zeros(b)
+    m0 = eq.compression_rate(t, y)
+    dmax = np.zeros(b)
+    nfev = 0
+    for k in range(n_steps):
+        if k == 0:  # touchdown: the kink at the start of the first step
+            y1 = eq.rk4_fine(t, y, h, contact)
+            nfev += 4 * _KINK_SUBSTEPS * b
+        else:
+            y1 = eq.rk4(t, y, h, contact)
+            nfev += 4 * b
+        t1 = (k + 1) * h
+        d1 = eq.compression(t1, y1)
+        switch = np.where(contact, d1 < 0.0, d1 > 0.0)
+        if np.any(switch):
+            idx = np.flatnonzero(switch)
+            part = eq.sub(idx)
+            # crossing of the trial step (Hermite through its ends), then the two parts
+            coef = _hermite(d0[idx], m0[idx], d1[idx], part.compression_rate(t1[idx], y1[idx]),
+                            h[idx])
+            sign = np.where(contact[idx], 1.0, -1.0)
+
+            def gap(s: np.ndarray, coef: tuple = coef, sign: np.ndarray = sign) -> np.ndarray:
+                a3, a2, a1, a0_ = coef
+                return sign * (((a3 * s + a2) * s + a1) * s + a0_)
+
+            frac = _bisect(gap, idx.size)
+            ha = frac * h[idx]
+            ya = part.rk4_fine(t[idx], y[idx], ha, contact[idx])
+            contact[idx] = ~contact[idx]
+            y1[idx] = part.rk4_fine(t[idx] + ha, ya, h[idx] - ha, contact[idx])
+            nfev += 8 * _KINK_SUBSTEPS * idx.size
+            d1[idx] = part.compression(t1[idx], y1[idx])
+            dmax[idx] = np.maximum(dmax[idx], part.compression(t[idx] + ha, ya))
+        m1 = eq.compression_rate(t1, y1)
+        peak = contact & ~switch & (m0 > 0.0) & (m1 <= 0.0)
+        if np.any(peak):
+            idx = np.flatnonzero(peak)
+            a3, a2, a1, a0_ = _hermite(d0[idx], m0[idx], d1[idx], m1[idx], h[idx])
+            frac = _bisect(lambda s, a3=a3, a2=a2, a1=a1: (3.0 * a3 * s + 2.0 * a2) * s + a1,
+                           idx.size)
+            dmax[idx] = np.maximum(dmax[idx], ((a3 * frac + a2) * frac + a1) * frac + a0_)
+        np.maximum(dmax, d1, out=dmax)
+        y, t, d0, m0 = y1, t1, d1, m1
+        if (k + 1) % m_sub == 0:
+            j = (k + 1) // m_sub
+            x_out[:, :, j] = y[:, :n1]
+            d_out[:, j] = d1
+    return t_out, x_out, d_out, dmax, nfev
+
+
 # -- the landing case of a structural model ------------------------------------------------------
 
 
@@ -412,7 +642,8 @@ class LandingCase:
 
 
 def landing_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str, Any],
-                     modes: Any = None, n_out: int = 601) -> LandingCase:
+                     modes: Any = None, n_out: int = 601, batched: bool | None = None,
+                     keep_stress: bool = True, rtol: float = _RTOL) -> LandingCase:
     """Run the landing case of ``[landing]`` on a structural model (B samples).
 
     The half airplane (half the trim's gross weight) lands on one main gear at
@@ -431,6 +662,10 @@ def landing_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str
         Precomputed modes.
     n_out : int
         Output times.
+    batched, keep_stress : bool
+        As in :func:`landing_response`.
+    rtol : float
+        Relative tolerance of the per-sample reference path [-].
 
     Returns
     -------
@@ -455,7 +690,8 @@ def landing_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str
         horizontal_velocity=params["landing.horizontal_velocity"],
         damping=float(options.get("structural_damping", 0.0)), omega=basis.omega,
         coupling=basis.coupling, gear_shape=basis.at_station(params["landing.gear_station"]),
-        stress=basis.stress, n_out=n_out)
+        stress=basis.stress, n_out=n_out, batched=batched, keep_stress=keep_stress,
+        rtol=rtol)
     tip = np.einsum("bn,bnk->bk", basis.tip, res.modal)
     return LandingCase(result=res, tip_deflection=tip, gear_mass=unsprung, sprung_mass=sprung)
 
@@ -465,7 +701,8 @@ def landing_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str
 def landing_analysis(ctx: AnalysisContext) -> dict[str, np.ndarray]:
     """Landing impact of ``[landing]``: maximum wing stress, tire force and deflection."""
     case = landing_of_model(ctx.model, ctx.params, ctx.options,
-                            modes=ctx.modes(int(ctx.options.get("landing_modes", 1))))
+                            modes=ctx.modes(int(ctx.options.get("landing_modes", 1))),
+                            keep_stress=False)
     ctx.store["landing"] = case
     return {"stress_landing": case.result.max_stress,
             "landing_tire_force": case.result.max_tire_force,

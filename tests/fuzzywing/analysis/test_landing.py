@@ -179,3 +179,89 @@ def test_example2_load_cases_run_on_the_finite_element_wing():
         assert np.isfinite(res[name][0]) and res[name][0] > 0, name
     for name in ("stress_landing", "stress_taxi", "stress_gust"):
         assert name in res.constraints
+
+
+
+# -- the batched path (fixed-step RK4 over the whole batch) against the solve_ivp reference -------
+
+
+def _errors(res, tight):
+    """Relative deviations from the tight solution of the peaks and of the histories."""
+    out = {name: np.max(np.abs(getattr(res, name) / getattr(tight, name) - 1.0))
+           for name in ("max_tire_deflection", "max_tire_force")}
+    if np.any(tight.stress):  # a rigid airplane has no wing stress
+        out["max_stress"] = np.max(np.abs(res.max_stress / tight.max_stress - 1.0))
+        out["stress"] = np.max(np.abs(res.stress - tight.stress)) / np.max(tight.stress)
+    out["heave"] = np.max(np.abs(res.heave - tight.heave)) / np.max(np.abs(tight.heave))
+    return out
+
+
+def _check_against_tight(run):
+    # the reference's own error: the default (rtol 1e-6) against rtol 1e-10; the batched path
+    # must be at least as close to the tight solution as the reference, or within 1e-5
+    # relative of it
+    ref, tight, bat = run(batched=False), run(batched=False, rtol=1e-10), run(batched=True)
+    assert ref.success and tight.success and bat.success
+    err_ref, err_bat = _errors(ref, tight), _errors(bat, tight)
+    for name, err in err_bat.items():
+        assert err <= max(err_ref[name], 1e-5), (name, err, err_ref[name])
+    return ref, tight, bat
+
+
+def _varied_example1(problem, b, seed):
+    from fuzzywing.kernel import _params
+    from fuzzywing.structure import build_model
+
+    rng = np.random.default_rng(seed)
+    x0 = problem.design.x0
+    x = x0[None, :] * (1 + 0.05 * rng.uniform(-1, 1, (b, x0.size)))  # designs within +-5 %
+    keys = ("material.youngs_modulus", "geometry.semispan", "landing.gear_station",
+            "landing.sink_velocity", "landing.tire_alpha", "landing.tire_beta",
+            "landing.unsprung_weight", "landing.lift_factor")
+    over = {k: problem.params[k].value * (1 + 0.02 * rng.uniform(-1, 1, b)) for k in keys}
+    params, _ = _params(problem, over, b)  # parameters within +-2 %
+    return build_model(problem, x, params), params
+
+
+def test_batched_path_matches_the_reference_on_varied_example1_samples(example1):
+    from fuzzywing.analysis.landing import landing_of_model
+
+    model, params = _varied_example1(example1, 16, 11)
+    _, _, bat = _check_against_tight(
+        lambda **kw: landing_of_model(model, params, example1.options, **kw).result)
+    # sixteen samples take the batched path by default
+    auto = landing_of_model(model, params, example1.options).result
+    np.testing.assert_array_equal(auto.max_stress, bat.max_stress)
+    # the registered analysis' bounded search gives the maximum of the history
+    lean = landing_of_model(model, params, example1.options, keep_stress=False).result
+    assert lean.stress is None
+    np.testing.assert_allclose(lean.max_stress, bat.max_stress, rtol=1e-12)
+
+
+def test_batched_path_matches_the_reference_on_example2():
+    from fuzzywing import load_problem
+    from fuzzywing.analysis.landing import landing_of_model
+    from fuzzywing.kernel import _params
+    from fuzzywing.structure import build_model
+
+    prob = load_problem("example2")
+    params, _ = _params(prob, None, 1)
+    model = build_model(prob, prob.design.x0[None, :], params)
+    _check_against_tight(lambda **kw: landing_of_model(model, params, prob.options, **kw).result)
+
+
+def test_batched_path_on_rigid_masses_bounces_and_meets_the_energy_balance():
+    # eight rigid masses, lift = weight: the closed form of the peak; lift below weight: the
+    # mass bounces off and lands again (lift-off and re-contact inside steps)
+    alpha, beta = TIRE_EX1
+    mass = np.linspace(2000.0, 9000.0, 8)
+    kw = dict(mass=mass, sink_velocity=SINK_EX1, tire_alpha=alpha, tire_beta=beta,
+              duration=0.3, n_out=301)
+    bat = landing_response(lift_factor=1.0, batched=True, **kw)
+    exact = [tire_deflection_energy(m, SINK_EX1, alpha, beta) for m in mass]
+    np.testing.assert_allclose(bat.max_tire_deflection, exact, rtol=1e-6)
+    lf = np.linspace(0.0, 0.7, 8)
+    _, tight, bat = _check_against_tight(
+        lambda **k: landing_response(lift_factor=lf, stress=None, **{**kw, **k}))
+    contacts = np.diff((tight.tire_force > 0).astype(int), axis=1)
+    assert np.all((contacts > 0).sum(axis=1) >= 1)  # a second touchdown on every sample
