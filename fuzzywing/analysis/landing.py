@@ -102,8 +102,8 @@ class LandingResult:
         Rigid heave increment ``zeta`` relative to the steady descent [m].
     modal : ndarray, shape (B, n, k)
         Modal coordinate increments ``dq`` [kg^(1/2) m].
-    stress : ndarray, shape (B, k), or None
-        Stress magnitude of the elastic increment [Pa] (``None`` without ``keep_stress``).
+    stress : ndarray, shape (B, k)
+        Stress magnitude of the elastic increment [Pa] (shape (B, 0) without ``keep_stress``).
     max_stress : ndarray, shape (B,)
         Maximum of ``stress`` over time [Pa] (the landing stress of Eq. (6)).
     max_tire_deflection : ndarray, shape (B,)
@@ -229,7 +229,7 @@ def landing_response(
     rtol : float
         Relative tolerance of the per-sample reference path (``solve_ivp``) [-].
     keep_stress : bool
-        Form the stress history. Without it, ``stress`` is ``None`` and the maximum stress of
+        Form the stress history. Without it, ``stress`` is empty (B, 0) and the maximum stress of
         a callable recovery is found by the exact bounded search of
         :func:`~fuzzywing.analysis._dynamics.max_stress` (the same value from few evaluations).
 
@@ -305,7 +305,6 @@ def landing_response(
     cos_t = np.cos(theta)
     force = alpha[:, None] * np.maximum(d_all, 0.0) ** beta[:, None] * cos_t[:, None]
     q = x_all[:, 1:, :]
-    sig: np.ndarray | None
     if stress is None or n == 0:
         sig = np.zeros((b, k_out))
         smax = sig.max(axis=1)
@@ -313,9 +312,9 @@ def landing_response(
         sig = stress_history(stress, q)
         smax = sig.max(axis=1)
     else:
-        sig, smax = None, _max_stress(stress, q)
+        smax = _max_stress(stress, q)
     if not keep_stress:
-        sig = None
+        sig = np.zeros((b, 0))
     return LandingResult(
         t=t_all, tire_force=force, tire_deflection=np.maximum(d_all, 0.0), heave=x_all[:, 0, :],
         modal=q, stress=sig, max_stress=smax, max_tire_deflection=dmax,

@@ -234,7 +234,7 @@ def test_batched_path_matches_the_reference_on_varied_example1_samples(example1)
     np.testing.assert_array_equal(auto.max_stress, bat.max_stress)
     # the registered analysis' bounded search gives the maximum of the history
     lean = landing_of_model(model, params, example1.options, keep_stress=False).result
-    assert lean.stress is None
+    assert lean.stress.shape == (16, 0)
     np.testing.assert_allclose(lean.max_stress, bat.max_stress, rtol=1e-12)
 
 
