@@ -30,14 +30,16 @@ from fuzzywing.study import StudyOptions, optimize_deterministic
 from fuzzywing.study.interval import optimize_interval
 from fuzzywing.study.probabilistic import optimize_probabilistic
 
-#: Settings per example: full and quick. Example 2's finite-element analyses cost about 50
-#: times Example 1's, so its Monte Carlo and interval settings are leaner.
+#: Settings per example: full and quick. One Example 2 analysis with its load cases costs about
+#: 0.3 s against Example 1's few milliseconds per sample in a batch, so its Monte Carlo and
+#: interval settings are leaner (docs/results.md).
 SETTINGS = {
     ("1", False): dict(n_samples=128, recheck_samples=10_000, propagation="vertex", maxiter=60),
     ("1", True): dict(n_samples=16, recheck_samples=500, propagation="vertex", maxiter=8),
-    ("2", False): dict(n_samples=32, recheck_samples=2_000, propagation="sensitivity",
-                       maxiter=30),
-    ("2", True): dict(n_samples=8, recheck_samples=50, propagation="sensitivity", maxiter=3),
+    ("2", False): dict(n_samples=16, recheck_samples=500, propagation="sensitivity",
+                       maxiter=20),
+    ("2", True): dict(n_samples=4, recheck_samples=20, propagation="sensitivity", maxiter=2,
+                      uncertain="none"),
 }
 
 

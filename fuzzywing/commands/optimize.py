@@ -28,6 +28,9 @@ def add_study_arguments(p: argparse.ArgumentParser) -> None:
                         "file), all, none, or comma-separated dotted keys")
     p.add_argument("--maxiter", type=int, default=60, help="optimizer iteration limit")
     p.add_argument("--seed", type=int, default=StudyOptions().seed, help="random seed")
+    p.add_argument("--recheck-samples", type=int, default=StudyOptions().recheck_samples,
+                   help="size of the independent sample that checks the optimum "
+                        "(default 10000)")
 
 
 def study_options(args: argparse.Namespace, **more: Any) -> StudyOptions:
@@ -37,7 +40,8 @@ def study_options(args: argparse.Namespace, **more: Any) -> StudyOptions:
         uncertain = tuple(k.strip() for k in str(uncertain).split(",") if k.strip())
     return StudyOptions(method=args.method, qp_solver=args.qp_solver,
                         propagation=args.propagation, uncertain=uncertain,
-                        maxiter=args.maxiter, seed=args.seed, **more)
+                        maxiter=args.maxiter, seed=args.seed,
+                        recheck_samples=args.recheck_samples, **more)
 
 
 def register(sub: Any) -> None:

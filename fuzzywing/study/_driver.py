@@ -32,8 +32,10 @@ def run_optimizer(nlp: BatchedNLP, z0: np.ndarray, opts: StudyOptions,
     history (the paper's Figure 3 plots it against the iteration).
     """
     rows: list[dict[str, float]] = []
+    last: list[np.ndarray] = []
 
     def record(z: np.ndarray) -> None:
+        last[:] = [np.array(z, dtype=float)]
         f, g = nlp.values(z)
         rows.append({"iteration": len(rows), "flutter_mach": statistic(f),
                      "maxcv": float(max(0.0, np.max(g))) if g.size else 0.0})
@@ -43,7 +45,7 @@ def run_optimizer(nlp: BatchedNLP, z0: np.ndarray, opts: StudyOptions,
                                                                       strict=True)),
                          constraints=nlp.constraints(), method=opts.method,
                          options=optimizer_options(opts), callback=record)
-    # the final point, if the last callback did not see it
-    if not rows or not np.allclose(res.x, z0) or len(rows) == 1:
+    # the final point, unless the last callback already recorded it
+    if not np.array_equal(last[0], np.asarray(res.x, dtype=float)):
         record(np.asarray(res.x, float))
     return res, pd.DataFrame(rows)

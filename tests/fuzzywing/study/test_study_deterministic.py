@@ -1,0 +1,49 @@
+"""Deterministic Example 1: every optimizer reaches the same optimum, every constraint met."""
+
+import numpy as np
+import pytest
+
+from fuzzywing.study import StudyOptions, optimize_deterministic
+
+# The SQP with OSQP is the reference; the others must agree with it. Stated tolerance: 1e-4
+# relative in the design and the flutter Mach number (the optimizers stop on their own KKT or
+# step tests at 1e-6; the penalty method approaches the boundary from outside).
+AGREE = 1e-4
+
+
+@pytest.fixture(scope="module")
+def reference(example1):
+    return optimize_deterministic(example1, StudyOptions(method="sqp", qp_solver="osqp"))
+
+
+def test_reference_is_a_feasible_improvement(example1, reference):
+    assert reference.success, reference.message
+    assert reference.feasible
+    assert max(reference.constraints.values()) <= 1e-6
+    # the optimum must improve on the initial design's flutter Mach number
+    assert reference.objective > reference.history["flutter_mach"].iloc[0] * 1.05
+    # optimum inside the bounds
+    assert np.all(reference.x >= example1.design.lower)
+    assert np.all(reference.x <= example1.design.upper)
+    # at least one constraint or bound is active (otherwise the flutter Mach would keep rising)
+    at_bound = np.isclose(reference.x, example1.design.lower) | np.isclose(
+        reference.x, example1.design.upper)
+    assert reference.active or at_bound.any()
+
+
+@pytest.mark.parametrize("method,qp", [("sqp", "clarabel"), ("slsqp", None), ("penalty", None)])
+def test_optimizers_agree(example1, reference, method, qp):
+    opts = StudyOptions(method=method, qp_solver=qp or "osqp")
+    res = optimize_deterministic(example1, opts)
+    assert res.feasible, res.constraints
+    np.testing.assert_allclose(res.x, reference.x, rtol=AGREE)
+    assert res.objective == pytest.approx(reference.objective, rel=AGREE)
+    assert set(res.active) == set(reference.active)
+
+
+def test_summary_is_in_paper_units(example1, reference):
+    s = reference.summary()
+    ft = 0.3048
+    assert s["x"]["T"] == pytest.approx(reference.x[0] / ft)
+    assert s["nfev"] > 0 and s["nit"] >= 1
+    assert list(reference.history.columns) == ["iteration", "flutter_mach", "maxcv"]

@@ -1,0 +1,37 @@
+"""Probabilistic study: the optimum meets its reliability target by an independent re-check."""
+
+import pytest
+
+from fuzzywing.study import StudyOptions, optimize_deterministic
+from fuzzywing.study.probabilistic import optimize_probabilistic
+
+
+@pytest.fixture(scope="module")
+def reliable(example1):
+    return optimize_probabilistic(example1, StudyOptions(n_samples=64, recheck_samples=2000))
+
+
+def test_reliability_target_met_by_independent_sample(example1, reliable):
+    assert reliable.success, reliable.message
+    r = example1.reliability
+    for name, p in reliable.check["probability"].items():
+        # the target lies inside or below the 95 % interval of the independent estimate
+        assert p["ci"][1] >= r, (name, p)
+    assert reliable.feasible
+
+
+def test_mean_is_inside_its_interval_and_below_nominal_optimum(example1, reliable):
+    lo, hi = reliable.check["flutter_mach_mean_ci"]
+    assert lo <= reliable.check["flutter_mach_mean"] <= hi
+    det = optimize_deterministic(example1)
+    # chance constraints keep a margin from the active limits: no higher mean than the
+    # nominal optimum's value (plus the sampling error of the mean)
+    assert reliable.objective <= det.objective + 3 * (hi - lo)
+
+
+def test_common_random_numbers_make_it_repeatable(example1):
+    opts = StudyOptions(n_samples=16, recheck_samples=50, maxiter=3)
+    a = optimize_probabilistic(example1, opts)
+    b = optimize_probabilistic(example1, opts)
+    assert a.objective == b.objective
+    assert (a.x == b.x).all()
