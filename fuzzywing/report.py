@@ -79,7 +79,7 @@ def comparison_table(problem: Problem, results: Mapping[str, StudyResult]) -> pd
     init = response_outputs(analyze(problem))
     rows: list[dict[str, str]] = []
     first = next(iter(results)) if results else None
-    for i, v in enumerate(problem.design.variables):
+    for v in problem.design.variables:
         row = {"quantity": f"{v.symbol} ({v.name})", "unit": v.unit,
                "initial": _fmt(float(_paper(problem, v.name, v.initial))),
                "lower": _fmt(float(_paper(problem, v.name, v.lower))),
@@ -90,7 +90,6 @@ def comparison_table(problem: Problem, results: Mapping[str, StudyResult]) -> pd
         row["paper optimum"] = _fmt(list(pap)) if pap else ""
         row["deviation"] = _deviation(_value_of(results[first], v.name), pap) if first else ""
         rows.append(row)
-        del i
     for name, label, limits in ROWS:
         if name not in init and name != "flutter_mach":
             continue

@@ -52,8 +52,9 @@ def optimize_deterministic(problem: Problem, options: StudyOptions | None = None
     t0 = time.perf_counter()
     scale = problem.design.x0
     start = scale if x0 is None else np.asarray(x0, float)
-    names = constraint_names(problem, params)
-    m_ref = float(analyze(problem, x=start, params=params)["flutter_mach"][0]) or 1.0
+    first = analyze(problem, x=start, params=params)  # constraint names and objective scale
+    names = list(first.constraints)
+    m_ref = float(first["flutter_mach"][0]) or 1.0
 
     def h(Z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         out = response_outputs(analyze(problem, x=Z * scale, params=params))

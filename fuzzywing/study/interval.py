@@ -18,11 +18,10 @@ from typing import Any
 import numpy as np
 
 from fuzzywing.exceptions import FuzzyWingError
-from fuzzywing.kernel import analyze
 from fuzzywing.problem import Problem
 from fuzzywing.study._driver import run_optimizer
 from fuzzywing.study.deterministic import FEAS_TOL, constraint_names
-from fuzzywing.study.model import DESIGN_PREFIX, KernelModel, design_fuzzy, uncertain_parameters
+from fuzzywing.study.model import KernelModel, design_fuzzy, uncertain_parameters
 from fuzzywing.study.nlp import BatchedNLP
 from fuzzywing.study.options import StudyOptions
 from fuzzywing.study.result import StudyResult
@@ -144,17 +143,10 @@ def check_box(problem: Problem, x: np.ndarray, opts: StudyOptions, names: list[s
     n = int(opts.recheck_samples)
     samples = {k: (rng.uniform(v.lo.item(), v.hi.item(), n) if isinstance(v, Interval)
                    else np.full(n, v)) for k, v in inputs.items()}
-    xs = np.repeat(x[None, :], n, axis=0)
-    params = {}
-    for k, v in samples.items():
-        if k.startswith(DESIGN_PREFIX):
-            xs[:, problem.design.index(k[len(DESIGN_PREFIX):])] = v
-        else:
-            params[k] = v
-    resp = analyze(problem, x=xs, params=params)
-    g = np.stack([resp.constraints[nm] for nm in names], axis=1)
+    out = KernelModel(problem, x)(samples)  # the same input split as every propagation
+    g = np.stack([out[f"g.{nm}"] for nm in names], axis=1)
     worst = g.max(axis=0)
     return {"samples": n, "violations": int(np.count_nonzero(np.any(g > FEAS_TOL, axis=1))),
             "max_g": {nm: float(w) for nm, w in zip(names, worst, strict=True)},
-            "flutter_mach_sampled": [float(resp["flutter_mach"].min()),
-                                     float(resp["flutter_mach"].max())]}
+            "flutter_mach_sampled": [float(out["flutter_mach"].min()),
+                                     float(out["flutter_mach"].max())]}
