@@ -9,19 +9,33 @@ samples together:
 * the step matrices of every sample are built and diagonalized as stacked small matrices
   (``numpy.linalg.eig`` on ``(B, 2 n_a, 2 n_a)``); of a complex-conjugate pair one
   eigen-coordinate is kept, as in :func:`~fuzzywing.analysis._dynamics.linear_recursion`;
-* the first-order recursions ``xi_{k+1} = lambda xi_k + d_k`` run over time in a Python loop
-  whose body works on the whole batch (arrays ``(B, n_kept)``), in chunks of steps;
-* every output of the step (modal coordinates, tire and oleo forces) is a fixed linear map of
-  the eigen-coordinates and the runway input, applied per chunk by a batched matrix product;
-* the admissibility of the locked solution (friction limits, no pulling tire) is checked on
-  the way; a sample for which it fails, or whose step matrix is not safely diagonalizable, is
-  handed back to the per-sample path (the reference, which integrates it step by step);
+* the time axis is cut into chunks of :data:`CHUNK` steps. A first pass jumps over each chunk
+  in one step: ``xi_{k0+L} = lambda^L xi_k0 + sum_s lambda^(L-1-s) d_s``, the drive sums of
+  all chunks as one matrix product, the free motion after the runway feature in closed form.
+  It keeps every chunk's start state, the outputs (modal coordinates, tire and oleo forces, a
+  fixed linear map of the eigen-coordinates and the runway) at the chunk ends, and a rigorous
+  bound of how far each output can move within the chunk: for ``|lambda| <= 1``,
+  ``|xi_m - xi_0| <= |xi_0| min(2, m |lambda - 1|) + sum_s |d_s|``, or the same about the
+  quasi-static state ``d_0 / (1 - lambda)`` with the drive's variation ``sum_s |d_s - d_0|``
+  (the tighter of the two; it is what makes the bound small for the fast wing modes that
+  follow a slowly varying runway);
+* a chunk is visited step by step only if the bounds leave its outcome open: its stress bound
+  (the start stress, by the tight bound about the best chunk end, plus the rise bound)
+  exceeds the lower bound given by the exact stress at the chunk ends, its tire-force bound
+  exceeds the largest tire force found, or the bounds do not prove the friction limits and
+  the contact. For Example 1 about one chunk in six is visited;
+* in a visited chunk the recursions run over time in a Python loop whose body works on the
+  batch (arrays ``(b, n_kept)``), and the outputs come from a batched matrix product;
+* the admissibility of the locked solution (friction limits, no pulling tire) is checked at
+  every chunk end and in every visited chunk (elsewhere the bounds prove it); a sample for
+  which it fails, or whose step matrix is not safely diagonalizable, is handed back to the
+  per-sample path (the reference, which integrates it step by step);
 * the maximum stress is found exactly with few evaluations of the structural model: the
-  seminorm bound ``sum_i |q_i| s(phi_i)`` of every step is kept (rounded up to float32), a lower
-  bound comes from the exact stress at the steps of largest bound, and only the chunks holding
-  steps whose bound exceeds it are computed again (from a stored start state), where the
-  tighter bound about the direction of the lower bound picks the steps to evaluate (the bound
-  argument of :func:`~fuzzywing.analysis._dynamics.max_stress`).
+  seminorm bound ``sum_i |q_i| s(phi_i)`` of every visited step is kept (rounded up to
+  float32), the lower bound is raised by the exact stress at the steps of largest bound, and
+  only the visited chunks holding steps whose bound exceeds it are computed again (from the
+  stored start state), where the tighter bound about the direction of the lower bound picks the
+  steps to evaluate (the bound argument of :func:`~fuzzywing.analysis._dynamics.max_stress`).
 
 The result equals the per-sample path to rounding (tested to 1e-10 relative).
 """
@@ -39,7 +53,7 @@ __all__ = ["batched_locked_taxi"]
 
 #: Samples per sub-batch (larger ones stream their per-chunk arrays through memory, smaller
 #: ones pay the per-step overhead of the time loop more often).
-SUB_BATCH = 512
+SUB_BATCH = 256
 #: Steps per chunk of the time loop (a chunk's start state is stored for the second visit).
 CHUNK = 64
 #: Chunks of largest bound per sample at which the exact stress gives the lower bound.
@@ -52,7 +66,14 @@ MAX_COND = 1e8
 
 def _runway_chunk(profile: Callable[[np.ndarray], np.ndarray], v: np.ndarray, dist: np.ndarray,
                   t: np.ndarray) -> np.ndarray:
-    """Runway elevation under the main and nose gear (b, 2, L) [m] at times ``t`` (L,)."""
+    """Runway elevation under the main and nose gear (b, 2, L) [m] at times ``t`` (L,).
+
+    When every sample has the same speed and gear distance (the usual case: they are rarely
+    uncertain) the profile is evaluated once and broadcast (a read-only view, stride 0).
+    """
+    if v.size > 1 and np.all(v == v[0]) and np.all(dist == dist[0]):
+        one = _runway_chunk(profile, v[:1], dist[:1], t)
+        return np.broadcast_to(one, (v.size,) + one.shape[1:])
     x_nose = v[:, None] * t[None, :]
     rr = np.stack([np.asarray(profile(x_nose - dist[:, None]), dtype=float),
                    np.asarray(profile(x_nose), dtype=float)], axis=1)
@@ -164,6 +185,142 @@ class _SubBatch:
         return out
 
 
+def _jump(lam: np.ndarray, steps: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Operators of ``steps`` steps of ``xi_{k+1} = lam xi_k + d_k`` at once.
+
+    Returns ``lam^L`` (b, nk), the weights ``P[..., s] = lam^(L-1-s)`` (b, nk, L) of the
+    drive, the factor ``c`` (b, nk) with ``|lam^m - 1| <= c`` for ``1 <= m <= L`` and the
+    growth ``g = max(1, |lam|)^L`` with ``|lam^m| <= g`` (1 for a stable step matrix; the
+    factors keep the bounds rigorous when rounding puts ``|lam|`` a hair above 1).
+    """
+    pw = np.cumprod(np.broadcast_to(lam[:, :, None], lam.shape + (steps,)), axis=2)
+    weights = np.empty_like(pw)
+    weights[:, :, -1] = 1.0
+    weights[:, :, :-1] = pw[:, :, steps - 2::-1] if steps > 1 else weights[:, :, :0]
+    growth = np.maximum(1.0, np.abs(lam)) ** steps
+    factor = np.minimum(1.0 + growth, steps * np.abs(lam - 1.0) * growth)
+    return pw[:, :, -1], weights, factor, growth
+
+
+def _flat_from(profile: Callable[[np.ndarray], np.ndarray], v: np.ndarray, dist: np.ndarray
+               ) -> float:
+    """Time [s] after which both gears are on the flat for every sample (inf if unknown).
+
+    A profile with a ``length`` is flat (zero) beyond it (:mod:`fuzzywing.analysis.runway`);
+    that is checked at two points before it is relied on.
+    """
+    length = getattr(profile, "length", None)
+    if length is None or not np.isfinite(length):
+        return np.inf
+    beyond = np.asarray(profile(np.array([length * (1 + 1e-9) + 1e-9, 2.0 * length + 1.0])))
+    if beyond.shape != (2,) or np.any(beyond != 0.0):
+        return np.inf
+    return float(np.max((dist + length) / v))
+
+
+def _group(sb: _SubBatch, xi0: np.ndarray, steps: int, count: int, rr: np.ndarray | None
+           ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``count`` consecutive chunks of ``steps`` steps each, from the state ``xi0`` (b, nk).
+
+    ``rr`` (b, 2, count * steps + 1) is the runway over them, ``None`` on the flat. Returns the
+    states at the chunk starts (b, count, nk), the bounds ``Delta`` (b, count, nk) of
+    ``|xi_m - xi_start|`` within each chunk, the largest runway change from a chunk's start
+    (b, count, 2), the runway at the chunk ends (b, count, 2) and the state after the last.
+    """
+    bs, nk = xi0.shape
+    lam_l, weights, factor, growth = _jump(sb.lam, steps)
+    starts = np.empty((bs, count, nk), dtype=complex)
+    if rr is None:
+        # free motion: xi_start(c) = lam^(L c) xi0, all chunks at once
+        powers = np.cumprod(np.broadcast_to(lam_l[:, None, :], (bs, count, nk)), axis=1)
+        starts[:, 0] = xi0
+        starts[:, 1:] = powers[:, :-1] * xi0[:, None, :]
+        delta = np.abs(starts) * factor[:, None, :]
+        zero = np.zeros((bs, count, 2))
+        return starts, delta, zero, zero, powers[:, -1] * xi0
+    # a runway shared by the samples (a stride-0 view) is worked on once
+    shared = bs > 1 and rr.strides[0] == 0
+    rs = rr[:1] if shared else rr
+    u = (rs[:, :, :-1] + rs[:, :, 1:]).reshape(rs.shape[0], 2, count, steps)
+    # drive of each chunk, sum_s lam^(L-1-s) u_s, as real matrix products over all chunks
+    um = np.ascontiguousarray(np.transpose(u, (0, 3, 1, 2)).reshape(-1, steps, 2 * count))
+    if shared:
+        wr = weights.reshape(bs * nk, steps)
+        drive = (np.ascontiguousarray(wr.real) @ um[0]
+                 + 1j * (np.ascontiguousarray(wr.imag) @ um[0])).reshape(bs, nk, 2, count)
+    else:
+        drive = (np.matmul(weights.real, um) + 1j * np.matmul(weights.imag, um)).reshape(
+            bs, nk, 2, count)
+    jump = np.einsum("bjg,bjgc->bcj", sb.vin, drive)  # (bs, count, nk)
+    xi = xi0.copy()
+    for ci in range(count):
+        starts[:, ci] = xi
+        xi = lam_l * xi + jump[:, ci]
+    # |xi_m - xi_0| <= |xi_0| |lam^m - 1| + sum |d_s|; and the same about the quasi-static
+    # state xi* = d_0 / (1 - lam) of the chunk's first drive d_0: xi_m - xi_0 =
+    # (lam^m - 1)(xi_0 - xi*) + sum lam^(m-1-s) (d_s - d_0), tight for the fast modes that
+    # follow a slowly varying input
+    plain = np.abs(starts) * factor[:, None, :] + growth[:, None, :] * np.einsum(
+        "bjg,bgc->bcj", np.abs(sb.vin), np.broadcast_to(np.abs(u).sum(axis=3), (bs, 2, count)))
+    d0 = np.einsum("bjg,bgc->bcj", sb.vin, np.broadcast_to(u[:, :, :, 0], (bs, 2, count)))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        offset = np.abs(starts - d0 / (1.0 - sb.lam[:, None, :]))
+    var = np.broadcast_to(np.abs(u - u[:, :, :, :1]).sum(axis=3), (bs, 2, count))
+    quasi = offset * factor[:, None, :] + growth[:, None, :] * np.einsum(
+        "bjg,bgc->bcj", np.abs(sb.vin), var)
+    delta = np.where(np.isfinite(quasi), np.minimum(plain, quasi), plain)
+    r4 = rs[:, :, 1:].reshape(rs.shape[0], 2, count, steps)
+    first = rs[:, :, :-1].reshape(rs.shape[0], 2, count, steps)[:, :, :, :1]
+    rise = np.transpose(np.abs(r4 - first).max(axis=3), (0, 2, 1))
+    r_end = np.transpose(r4[:, :, :, -1], (0, 2, 1))
+    return (starts, delta, np.broadcast_to(rise, (bs, count, 2)),
+            np.broadcast_to(r_end, (bs, count, 2)), xi)
+
+
+def _scan(sb: _SubBatch, rr_at: Callable[[int, int], np.ndarray], t: np.ndarray,
+          starts: list[int], flat_from: float, r0: np.ndarray
+          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Pass 1 over a sub-batch: every chunk in one jump, with bounds over its steps.
+
+    ``rr_at(k0, k1)`` is the runway (b, 2, k1 - k0 + 1) over steps ``k0..k1`` and ``r0``
+    (b, 2) that at step 0. Returns, per chunk, the outputs at its start and at its end
+    (b, nch, n+4), their bounds of change within it (b, nch, n+4), and the states at the
+    chunk starts (b, nch, nk), the checkpoints of the step-by-step visits.
+    """
+    k1 = t.size
+    nch = len(starts)
+    full = [k0 for k0 in starts if k0 + CHUNK <= k1 - 1]
+    n_forced = sum(1 for k0 in full if t[k0] <= flat_from)
+    groups = [(CHUNK, n_forced, True), (CHUNK, len(full) - n_forced, False)]
+    if len(full) < nch:  # the last chunk is shorter
+        groups.append((k1 - 1 - starts[-1], 1, t[starts[-1]] <= flat_from))
+    parts = []
+    xi = np.zeros((r0.shape[0], sb.nk), dtype=complex)
+    k0 = 0
+    for steps, count, forced in groups:
+        if count == 0:
+            continue
+        rr = rr_at(k0, k0 + steps * count) if forced else None
+        if rr is not None and not np.any(rr):
+            rr = None
+        *arrays, xi = _group(sb, xi, steps, count, rr)
+        parts.append(arrays)
+        k0 += steps * count
+    ckpt, delta, rise, r_end = (np.concatenate(a, axis=1) for a in zip(*parts, strict=True))
+    xi_end = np.concatenate([ckpt[:, 1:], xi[:, None, :]], axis=1)
+    w = sb.gout[:, :, 0::2] - 1j * sb.gout[:, :, 1::2]   # outputs = Re(w xi) + dout r
+    wt_re = np.ascontiguousarray(np.transpose(w.real, (0, 2, 1)))
+    wt_im = np.ascontiguousarray(np.transpose(w.imag, (0, 2, 1)))
+    dt = np.transpose(sb.dout, (0, 2, 1))
+    o_end = (np.matmul(xi_end.real, wt_re) - np.matmul(xi_end.imag, wt_im)
+             + np.matmul(r_end, dt))
+    o_first = np.matmul(r0[:, None, :], dt)  # at rest (xi = 0) on the runway at step 0
+    o_start = np.concatenate([o_first, o_end[:, :-1]], axis=1)
+    change = (np.matmul(delta, np.transpose(np.abs(w), (0, 2, 1)))
+              + np.matmul(rise, np.abs(dt)))
+    return o_start, o_end, change, ckpt, o_first[:, 0]
+
+
 def batched_locked_taxi(*, ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: np.ndarray,
                         kt: np.ndarray, fr: np.ndarray, t0: np.ndarray, c: np.ndarray, iq: int,
                         h: float, t: np.ndarray, v: np.ndarray, dist: np.ndarray,
@@ -217,51 +374,119 @@ def batched_locked_taxi(*, ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: 
     n = na - iq
     k1 = t.size
     per_mode = stress_history(stress, np.broadcast_to(np.eye(n), (b, n, n)).copy())  # (B, n)
-    peak_tire = np.zeros((b, 2))
     locked = np.ones(b, dtype=bool)
     stepped = np.zeros(b, dtype=bool)
     fallback = np.zeros(b, dtype=bool)
     starts = list(range(0, k1 - 1, CHUNK))
     nch = len(starts)
-    bound = np.zeros((b, k1), dtype=np.float32)   # rounded up: still an upper bound
-    chunk_top = np.zeros((b, nch))
-    chunk_q = np.zeros((b, nch, n))
-    subs: list[tuple[np.ndarray, _SubBatch, np.ndarray]] = []
+    flat_from = _flat_from(profile, v, dist)
+    fo_rows, ft_rows = slice(n + 2, n + 4), slice(n, n + 2)
+
+    # -- pass 1: every chunk in one jump, with bounds over its steps -------------------------
+    q_start = np.zeros((b, nch, n))      # modal coordinates at the first step of each chunk
+    q_end = np.zeros((b, nch, n))        # and at its last
+    s_rise = np.zeros((b, nch))          # bound of the stress rise within a chunk [Pa]
+    tire_ub = np.zeros((b, nch, 2))      # bound of the tire forces within a chunk [N]
+    proven = np.zeros((b, nch), dtype=bool)  # friction and contact hold within the chunk
+    tmax = np.zeros((b, 2))              # largest tire force at the steps computed exactly
+    ok = np.ones(b, dtype=bool)          # the exact steps admit the locked solution
+    good = np.ones(b, dtype=bool)
+    subs: list[tuple[np.ndarray, _SubBatch, np.ndarray, Callable[[int, int], np.ndarray]]] = []
     for lo in range(0, b, SUB_BATCH):
         idx = np.arange(lo, min(lo + SUB_BATCH, b))
         sb = _SubBatch(ma[idx], ca[idx], ka[idx], mg_[idx], kt[idx], c[idx], iq, h)
-        bs = idx.size
-        rows = np.arange(bs)
-        r0 = _runway_chunk(profile, v[idx], dist[idx], t[:1])[:, :, 0]
-        tire0 = t0[idx] + kt[idx] * r0                # the state starts at rest: x = 0
-        fo0 = np.einsum("bij,bj->bi", sb.d_fo, r0)
-        tmax = tire0.copy()
+        good[idx] = sb.good
         lim = fr[idx] * (1.0 + CHECK_TOL) + CHECK_TOL
-        ok = np.all(np.abs(fo0) <= lim, axis=1) & np.all(tire0 >= -CHECK_TOL * t0[idx], axis=1)
-        xi = np.zeros((bs, sb.nk), dtype=complex)
-        ckpt = np.zeros((bs, nch, sb.nk), dtype=complex)
-        for ci, k0 in enumerate(starts):
+        floor = -CHECK_TOL * t0[idx]
+
+        # the runway up to the flat, once per sub-batch (every visit slices it)
+        k_flat = int(np.searchsorted(t, flat_from, side="right")) if np.isfinite(flat_from) \
+            else k1
+        road = _runway_chunk(profile, v[idx], dist[idx], t[:min(k_flat + 1, k1)])
+
+        def rr_at(ka: int, kb: int, road: np.ndarray = road) -> np.ndarray:
+            """Runway (bs, 2, kb - ka + 1) over the steps ``ka..kb``."""
+            if kb < road.shape[2]:
+                return road[:, :, ka:kb + 1]
+            shared = road.shape[0] > 1 and road.strides[0] == 0
+            src = road[:1] if shared else road
+            out = np.zeros((src.shape[0], 2, kb - ka + 1))
+            if ka < road.shape[2]:
+                out[:, :, :road.shape[2] - ka] = src[:, :, ka:]
+            return np.broadcast_to(out, road.shape[:2] + out.shape[2:]) if shared else out
+
+        o_start, o_end, change, ckpt, o_first = _scan(sb, rr_at, t, starts, flat_from,
+                                                      rr_at(0, 0)[:, :, 0])
+        tire_start = t0[idx][:, None, :] + o_start[:, :, ft_rows]
+        tire_end = t0[idx][:, None, :] + o_end[:, :, ft_rows]
+        tire_first = t0[idx] + o_first[:, ft_rows]
+        q_start[idx] = o_start[:, :, :n]
+        q_end[idx] = o_end[:, :, :n]
+        s_rise[idx] = np.matmul(change[:, :, :n], per_mode[idx][:, :, None])[:, :, 0]
+        tire_ub[idx] = tire_start + change[:, :, ft_rows]
+        proven[idx] = (np.all(np.abs(o_start[:, :, fo_rows]) + change[:, :, fo_rows]
+                              <= lim[:, None, :], axis=2)
+                       & np.all(tire_start - change[:, :, ft_rows] >= floor[:, None, :],
+                                axis=2))
+        tmax[idx] = np.maximum(tire_first, tire_end.max(axis=1))
+        ok[idx] = (np.all(np.abs(o_first[:, fo_rows]) <= lim, axis=1)
+                   & np.all(tire_first >= floor, axis=1)
+                   & np.all(np.abs(o_end[:, :, fo_rows]) <= lim[:, None, :], axis=(1, 2))
+                   & np.all(tire_end >= floor[:, None, :], axis=(1, 2)))
+        subs.append((idx, sb, ckpt, rr_at))
+
+    # the exact stress at the chunk ends of largest seminorm bound is a lower bound of the
+    # peak; a chunk whose start stress (by the tight bound about the best of them) plus its
+    # rise bound stays below it, and whose tire forces and admissibility the bounds settle,
+    # needs no step of its own
+    rows_b = np.arange(b)
+    sem_end = np.einsum("bn,bcn->bc", per_mode, np.abs(q_end))
+    top_end = np.argsort(-sem_end, axis=1)[:, :min(TOP_CHUNKS, nch)]
+    q_try = np.take_along_axis(q_end, top_end[:, :, None], axis=1)       # (B, m, n)
+    s_try = stress_history(stress, np.ascontiguousarray(np.transpose(q_try, (0, 2, 1))))
+    lower = s_try.max(axis=1)
+    d_end = q_try[rows_b, np.argmax(s_try, axis=1)]                        # s(d_end) = lower
+    dd_end = np.maximum(np.einsum("bn,bn->b", d_end, d_end), np.finfo(float).tiny)
+    a_st = np.einsum("bn,bcn->bc", d_end, q_start) / dd_end[:, None]
+    s_start = np.minimum(
+        np.einsum("bn,bcn->bc", per_mode, np.abs(q_start)),
+        np.abs(a_st) * lower[:, None] + np.einsum(
+            "bn,bcn->bc", per_mode, np.abs(q_start - a_st[:, :, None] * d_end[:, None, :])))
+    need = (s_start + s_rise > lower[:, None] * (1.0 + 1e-12)) | ~proven
+    need |= np.any(tire_ub > tmax[:, None, :], axis=2)
+    need &= good[:, None]
+
+    # -- pass 2: the needed chunks step by step (exact tire forces, checks, stress bounds) ----
+    bound = np.zeros((b, k1), dtype=np.float32)   # rounded up: still an upper bound
+    chunk_top = np.zeros((b, nch))
+    chunk_q = np.zeros((b, nch, n))
+    for idx, sb, ckpt, rr_at in subs:
+        lim = fr[idx] * (1.0 + CHECK_TOL) + CHECK_TOL
+        for ci in np.flatnonzero(need[idx].any(axis=0)).tolist():
+            k0 = starts[ci]
+            rows = np.flatnonzero(need[idx, ci])
             ke = min(k0 + CHUNK, k1 - 1)
-            ckpt[:, ci] = xi
-            rr = _runway_chunk(profile, v[idx], dist[idx], t[k0:ke + 1])
-            y = sb.run_chunk(xi, rr)
-            out = sb.outputs(y, rr)
+            sidx = idx[rows]
+            xi = ckpt[rows, ci].copy()
+            rr = rr_at(k0, ke)[rows]
+            y = sb.run_chunk(xi, rr, rows)
+            out = sb.outputs(y, rr, rows)
             q = out[:, :n]
-            tire = t0[idx][:, :, None] + out[:, n:n + 2]
-            tmax = np.maximum(tmax, tire.max(axis=2))
-            ok &= np.all(np.abs(out[:, n + 2:]) <= lim[:, :, None], axis=(1, 2))
-            ok &= np.all(tire >= -CHECK_TOL * t0[idx][:, :, None], axis=(1, 2))
-            bnd = np.matmul(per_mode[idx][:, None, :], np.abs(q))[:, 0]  # (b, L)
-            b32 = bnd.astype(np.float32)
-            bound[idx, k0 + 1:ke + 1] = np.nextafter(b32, np.float32(np.inf))
+            tire = t0[sidx][:, :, None] + out[:, ft_rows]
+            tmax[sidx] = np.maximum(tmax[sidx], tire.max(axis=2))
+            ok[sidx] &= (np.all(np.abs(out[:, fo_rows]) <= lim[rows][:, :, None], axis=(1, 2))
+                         & np.all(tire >= -CHECK_TOL * t0[sidx][:, :, None], axis=(1, 2)))
+            bnd = np.matmul(per_mode[sidx][:, None, :], np.abs(q))[:, 0]  # (rows, L)
+            bound[sidx, k0 + 1:ke + 1] = np.nextafter(bnd.astype(np.float32),
+                                                      np.float32(np.inf))
             top = np.argmax(bnd, axis=1)
-            chunk_top[idx, ci] = bnd[rows, top]
-            chunk_q[idx, ci] = q[rows, :, top]
-        peak_tire[idx] = tmax
-        bad = ~sb.good | (~ok if method != "linear" else np.zeros(bs, dtype=bool))
-        locked[idx] = ok & sb.good
-        fallback[idx] = bad
-        subs.append((idx, sb, ckpt))
+            ar = np.arange(rows.size)
+            chunk_top[sidx, ci] = bnd[ar, top]
+            chunk_q[sidx, ci] = q[ar, :, top]
+    peak_tire = tmax.copy()
+    bad = ~good | (~ok if method != "linear" else np.zeros(b, dtype=bool))
+    locked = ok & good
+    fallback = bad
 
     # -- the samples the locked solution does not fit: per-sample path, full histories --------
     hist: dict[int, np.ndarray] = {}
@@ -281,17 +506,19 @@ def batched_locked_taxi(*, ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: 
             chunk_top[sidx, ci] = bnd[j]
             chunk_q[sidx, ci] = q_s[:, j]
 
-    # -- lower bound: exact stress at the step of largest bound of the top chunks ------------
+    # -- lower bound: the best chunk end, and the exact stress at the largest bounds ----------
     m_top = min(TOP_CHUNKS, nch)
     pick = np.argsort(-chunk_top, axis=1)[:, :m_top]
     q_top = np.take_along_axis(chunk_q, pick[:, :, None], axis=1)  # (B, m, n)
+    q_top = np.concatenate([q_top, d_end[:, None, :]], axis=1)
+    q_top[fallback, -1] = 0.0  # the chunk ends of a fallback sample are not its states
     vals = stress_history(stress, np.ascontiguousarray(np.transpose(q_top, (0, 2, 1))))
     best = vals.max(axis=1)
     d = q_top[np.arange(b), np.argmax(vals, axis=1)]          # s(d) = best
     dd = np.maximum(np.einsum("bn,bn->b", d, d), np.finfo(float).tiny)
     thresh = best * (1.0 + 1e-12)
 
-    # -- second visit of the chunks that can beat it; tight bound picks the steps ------------
+    # -- pass 3: the needed chunks that can beat it; the tight bound picks the steps ---------
     cand: list[list[np.ndarray]] = [[] for _ in range(b)]
     count = np.zeros(b, dtype=int)
 
@@ -310,8 +537,9 @@ def batched_locked_taxi(*, ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: 
             cand[s].append(sel)
             count[s] += sel.shape[0]
 
-    for idx, sb, ckpt in subs:
-        for ci, k0 in enumerate(starts):
+    for idx, sb, ckpt, rr_at in subs:
+        for ci in np.flatnonzero(need[idx].any(axis=0)).tolist():
+            k0 = starts[ci]
             ke = min(k0 + CHUNK, k1 - 1)
             live = bound[idx, k0 + 1:ke + 1] > thresh[idx][:, None]
             live &= ~fallback[idx][:, None]
@@ -320,7 +548,7 @@ def batched_locked_taxi(*, ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: 
                 continue
             sidx_all = idx[rows]
             xi = ckpt[rows, ci].copy()
-            rr = _runway_chunk(profile, v[sidx_all], dist[sidx_all], t[k0:ke + 1])
+            rr = rr_at(k0, ke)[rows]
             y = sb.run_chunk(xi, rr, rows)
             q = np.matmul(sb.gq[rows], y)
             collect(sidx_all, q, live[rows])

@@ -330,3 +330,67 @@ def test_batched_path_hands_sliding_and_lifting_samples_to_the_per_sample_path(m
         np.testing.assert_allclose(res.max_stress, full.stress.max(axis=1), rtol=1e-10)
         np.testing.assert_allclose(res.max_tire_force, full.tire_force.max(axis=2), rtol=1e-10)
         np.testing.assert_array_equal(res.locked, full.locked)
+
+
+def test_batched_path_with_speeds_and_gear_distances_of_its_own_per_sample(monkeypatch):
+    # speed and gear distance differ between the samples: the runway is no longer one shared
+    # profile (the batched path's stride-0 shortcut does not apply) and the feature ends at a
+    # different time for each sample; the chunk bounds still give the per-sample maxima
+    import fuzzywing.analysis.taxiing as taxiing
+
+    prob, model, params = _varied_example1(9, seed=5)
+    rng = np.random.default_rng(11)
+    params = dict(params)
+    for key in ("taxi.speed", "taxi.gear_distance"):
+        params[key] = np.asarray(params[key], float) * (1 + 0.05 * rng.uniform(-1, 1, 9))
+    modes = model.modes(5)
+    new = taxiing.taxi_of_model(model, params, prob.options, modes, keep_stress=False).result
+    full = taxiing.taxi_of_model(model, params, prob.options, modes, keep_stress=True).result
+    assert new.message == "linear"
+    np.testing.assert_allclose(new.max_stress, full.stress.max(axis=1), rtol=1e-10)
+    np.testing.assert_allclose(new.max_tire_force, full.tire_force.max(axis=2), rtol=1e-12)
+
+
+def test_chunk_jump_bounds_hold_for_every_step():
+    # the pass-1 bounds of the batched path: for random stable eigenvalues and drives, the
+    # states of every step of a chunk stay within Delta of the chunk's start (the inequality
+    # |xi_m - xi_0| <= |xi_0| min(2, m |lam - 1|) + sum |d|, and its quasi-static variant),
+    # and the jump reproduces the last state of the plain recursion
+    from fuzzywing.analysis import _taxi_batched as tb
+
+    rng = np.random.default_rng(2)
+    b, nk, steps, count = 6, 4, 16, 5
+    radius = rng.uniform(0.9, 1.0, (b, nk))
+    radius[:, 0] = 1.0                      # an undamped coordinate
+    lam = radius * np.exp(1j * rng.uniform(0, 0.5, (b, nk)))
+
+    class _Sb:  # the few attributes _group uses
+        pass
+
+    sb = _Sb()
+    sb.lam = lam
+    sb.vin = rng.standard_normal((b, nk, 2)) + 1j * rng.standard_normal((b, nk, 2))
+    rr = np.cumsum(rng.standard_normal((b, 2, count * steps + 1)), axis=2) * 0.01
+    xi0 = rng.standard_normal((b, nk)) + 1j * rng.standard_normal((b, nk))
+    starts, delta, rise, r_end, xi_last = tb._group(sb, xi0, steps, count, rr)
+    u = rr[:, :, :-1] + rr[:, :, 1:]
+    xi = xi0.copy()
+    for c in range(count):
+        np.testing.assert_allclose(starts[:, c], xi, rtol=1e-12, atol=1e-12)
+        for m in range(steps):
+            k = c * steps + m
+            xi = lam * xi + np.einsum("bjg,bg->bj", sb.vin, u[:, :, k])
+            assert np.all(np.abs(xi - starts[:, c]) <= delta[:, c] * (1 + 1e-12) + 1e-15)
+            r_change = np.abs(rr[:, :, k + 1] - rr[:, :, c * steps])
+            assert np.all(r_change <= rise[:, c] + 1e-15)
+        np.testing.assert_allclose(r_end[:, c], rr[:, :, (c + 1) * steps])
+    np.testing.assert_allclose(xi_last, xi, rtol=1e-12, atol=1e-12)
+    # free motion (no runway): the closed form and its bound
+    starts, delta, _, _, xi_last = tb._group(sb, xi0, steps, count, None)
+    xi = xi0.copy()
+    for c in range(count):
+        np.testing.assert_allclose(starts[:, c], xi, rtol=1e-12, atol=1e-12)
+        for _ in range(steps):
+            xi = lam * xi
+            assert np.all(np.abs(xi - starts[:, c]) <= delta[:, c] * (1 + 1e-12) + 1e-15)
+    np.testing.assert_allclose(xi_last, xi, rtol=1e-12, atol=1e-12)
