@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import sys
 import time
@@ -28,6 +29,7 @@ from fuzzywing.io import atomic_write_json, atomic_write_text
 from fuzzywing.report import comparison_table, plot_convergence, to_markdown
 from fuzzywing.study import StudyOptions, optimize_deterministic
 from fuzzywing.study.interval import optimize_interval
+from fuzzywing.study.parallel import worker_pool
 from fuzzywing.study.probabilistic import optimize_probabilistic
 
 #: Settings per example: full and quick. One Example 2 analysis with its load cases costs about
@@ -52,17 +54,21 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--method", default="sqp", choices=("sqp", "penalty", "slsqp"))
     parser.add_argument("--qp-solver", default="osqp")
     parser.add_argument("--seed", type=int, default=StudyOptions().seed)
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                        help="worker processes for the large kernel batches (default: one per "
+                             "core; results agree to rounding whatever the count)")
     args = parser.parse_args(argv)
 
     problem = fuzzywing.load_problem(f"example{args.example}")
     opts = StudyOptions(method=args.method, qp_solver=args.qp_solver, seed=args.seed,
-                        **SETTINGS[(args.example, args.quick)])
+                        workers=args.workers, **SETTINGS[(args.example, args.quick)])
     t0 = time.perf_counter()
-    results = {
-        "deterministic": optimize_deterministic(problem, opts),
-        "probabilistic": optimize_probabilistic(problem, opts),
-        "interval": optimize_interval(problem, opts),
-    }
+    with worker_pool(opts.workers) as workers:  # one pool for the three studies
+        results = {
+            "deterministic": optimize_deterministic(problem, opts),
+            "probabilistic": optimize_probabilistic(problem, opts, workers=workers),
+            "interval": optimize_interval(problem, opts, workers=workers),
+        }
     table = comparison_table(problem, results)
     args.out.mkdir(parents=True, exist_ok=True)
     atomic_write_text(args.out / "comparison.csv", table.to_csv(index=False))

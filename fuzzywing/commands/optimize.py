@@ -31,6 +31,9 @@ def add_study_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--recheck-samples", type=int, default=StudyOptions().recheck_samples,
                    help="size of the independent sample that checks the optimum "
                         "(default 10000)")
+    p.add_argument("--workers", type=int, default=1,
+                   help="worker processes for the large kernel batches: Monte Carlo samples, "
+                        "interval vertices, re-checks (default 1)")
 
 
 def study_options(args: argparse.Namespace, **more: Any) -> StudyOptions:
@@ -41,7 +44,7 @@ def study_options(args: argparse.Namespace, **more: Any) -> StudyOptions:
     return StudyOptions(method=args.method, qp_solver=args.qp_solver,
                         propagation=args.propagation, uncertain=uncertain,
                         maxiter=args.maxiter, seed=args.seed,
-                        recheck_samples=args.recheck_samples, **more)
+                        recheck_samples=args.recheck_samples, workers=args.workers, **more)
 
 
 def register(sub: Any) -> None:

@@ -24,6 +24,7 @@ from fuzzywing.study.deterministic import FEAS_TOL, constraint_names
 from fuzzywing.study.model import KernelModel, design_fuzzy, uncertain_parameters
 from fuzzywing.study.nlp import BatchedNLP
 from fuzzywing.study.options import StudyOptions
+from fuzzywing.study.parallel import Workers, study_workers
 from fuzzywing.study.result import StudyResult
 from uncertainty import Interval, propagate_interval
 
@@ -41,7 +42,8 @@ def _box(problem: Problem, x: np.ndarray, alpha: float, keys: tuple[str, ...]
     return inputs
 
 
-def interval_responses(problem: Problem, x: np.ndarray, opts: StudyOptions
+def interval_responses(problem: Problem, x: np.ndarray, opts: StudyOptions,
+                       workers: Workers | None = None
                        ) -> tuple[dict[str, tuple[float, float]], int, Any]:
     """Bounds of every output over the alpha-cut box about design ``x`` [SI].
 
@@ -50,7 +52,7 @@ def interval_responses(problem: Problem, x: np.ndarray, opts: StudyOptions
     """
     keys = uncertain_parameters(problem, opts.uncertain)
     inputs = _box(problem, x, opts.alpha, keys)
-    model = KernelModel(problem, x)
+    model = KernelModel(problem, x, workers=workers)
     if not any(isinstance(v, Interval) for v in inputs.values()):
         out = model({k: np.array([v]) for k, v in inputs.items()})
         return {k: (float(v[0]), float(v[0])) for k, v in out.items()}, 1, None
@@ -67,7 +69,8 @@ def _ordering(lo: float, hi: float, opts: StudyOptions) -> float:
 
 
 def optimize_interval(problem: Problem, options: StudyOptions | None = None, *,
-                      x0: np.ndarray | None = None) -> StudyResult:
+                      x0: np.ndarray | None = None, workers: Workers | None = None
+                      ) -> StudyResult:
     """Maximize the worst case of the flutter Mach number over the alpha-cut box.
 
     Parameters
@@ -78,8 +81,17 @@ def optimize_interval(problem: Problem, options: StudyOptions | None = None, *,
         ``alpha``, ``propagation``, ``ordering``, ``uncertain`` and the optimizer settings.
     x0 : numpy.ndarray, optional
         Start design [SI]; default the initial design. A sweep warm-starts each level here.
+    workers : Workers, optional
+        Runs the kernel batches (:mod:`fuzzywing.study.parallel`); without it a pool of
+        ``options.workers`` processes is started for the study when that is above one.
     """
     opts = options or StudyOptions()
+    with study_workers(workers, opts.workers) as pool:
+        return _optimize(problem, opts, x0, pool)
+
+
+def _optimize(problem: Problem, opts: StudyOptions, x0: np.ndarray | None,
+              workers: Workers | None) -> StudyResult:
     t0 = time.perf_counter()
     scale = problem.design.x0
     start = scale if x0 is None else np.asarray(x0, float)
@@ -88,7 +100,7 @@ def optimize_interval(problem: Problem, options: StudyOptions | None = None, *,
 
     def bounds_at(x: np.ndarray) -> dict[str, tuple[float, float]]:
         nonlocal evaluations
-        b, n, _ = interval_responses(problem, x, opts)
+        b, n, _ = interval_responses(problem, x, opts, workers)
         evaluations += n
         return b
 
@@ -118,7 +130,7 @@ def optimize_interval(problem: Problem, options: StudyOptions | None = None, *,
     constraints = {n: bounds[f"g.{n}"][1] for n in names}
     responses = {k: v for k, v in bounds.items() if not k.startswith("g.")}
     x_bounds = np.stack([x - tol, x + tol])
-    check = check_box(problem, x, opts, names)
+    check = check_box(problem, x, opts, names, workers)
     return StudyResult(
         mode="interval", problem=problem, x=x,
         objective=_ordering(*bounds["flutter_mach"], opts), responses=responses,
@@ -130,8 +142,8 @@ def optimize_interval(problem: Problem, options: StudyOptions | None = None, *,
         seconds=time.perf_counter() - t0, options=opts.to_dict(), x_bounds=x_bounds, check=check)
 
 
-def check_box(problem: Problem, x: np.ndarray, opts: StudyOptions, names: list[str]
-              ) -> dict[str, Any]:
+def check_box(problem: Problem, x: np.ndarray, opts: StudyOptions, names: list[str],
+              workers: Workers | None = None) -> dict[str, Any]:
     """Independent check: ``recheck_samples`` uniform random points of the final box.
 
     Counts the points that violate any constraint and compares the sampled flutter-Mach range
@@ -143,7 +155,7 @@ def check_box(problem: Problem, x: np.ndarray, opts: StudyOptions, names: list[s
     n = int(opts.recheck_samples)
     samples = {k: (rng.uniform(v.lo.item(), v.hi.item(), n) if isinstance(v, Interval)
                    else np.full(n, v)) for k, v in inputs.items()}
-    out = KernelModel(problem, x)(samples)  # the same input split as every propagation
+    out = KernelModel(problem, x, workers=workers)(samples)  # the propagations' input split
     g = np.stack([out[f"g.{nm}"] for nm in names], axis=1)
     worst = g.max(axis=0)
     return {"samples": n, "violations": int(np.count_nonzero(np.any(g > FEAS_TOL, axis=1))),

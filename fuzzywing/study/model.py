@@ -10,11 +10,12 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from fuzzywing.exceptions import FuzzyWingError
-from fuzzywing.kernel import Response, analyze
+from fuzzywing.kernel import Response
 from fuzzywing.problem import FuzzySpec, Problem
 
 __all__ = ["DESIGN_PREFIX", "KernelModel", "response_outputs", "uncertain_parameters"]
@@ -51,11 +52,14 @@ class KernelModel:
         Design used for every design variable not among the inputs [SI].
     options : dict, optional
         Overrides of the problem's ``[options]`` passed to the kernel.
+    workers : Workers, optional
+        Worker processes for large batches (:mod:`fuzzywing.study.parallel`).
     """
 
     problem: Problem
     x: np.ndarray | None = None
     options: Mapping[str, object] | None = None
+    workers: Any = None
     n_evaluations: int = field(default=0, init=False)
 
     def __call__(self, inputs: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
@@ -75,8 +79,10 @@ class KernelModel:
             else:
                 params[key] = value
         self.n_evaluations += b
-        kw = {"options": dict(self.options)} if self.options else {}
-        return response_outputs(analyze(self.problem, x=x, params=params, **kw))
+        from fuzzywing.study.parallel import kernel_outputs  # it imports this module
+
+        return kernel_outputs(self.problem, x, params, options=self.options,
+                              workers=self.workers)
 
 
 def uncertain_parameters(problem: Problem, which: str | Sequence[str]) -> tuple[str, ...]:

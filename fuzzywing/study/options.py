@@ -64,6 +64,10 @@ class StudyOptions:
         Target ``R``; ``None`` takes the problem file's ``[uncertainty].reliability``.
     recheck_samples : int
         Probabilistic and interval studies: size of the independent sample of the final check.
+    workers : int
+        Worker processes for the large kernel batches (Monte Carlo samples, interval vertices,
+        re-checks); 1 runs everything in the calling process. Results agree to rounding
+        whatever the count (:mod:`fuzzywing.study.parallel`).
     """
 
     method: str = "sqp"
@@ -82,6 +86,7 @@ class StudyOptions:
     chance: str = "normal"
     reliability: float | None = None
     recheck_samples: int = 10_000
+    workers: int = 1
     extra: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -93,7 +98,7 @@ class StudyOptions:
                                         f"{', '.join(choices)}")
         if not 0.0 <= self.alpha <= 1.0:
             raise StudyOptionsError(f"option alpha={self.alpha!r} must lie in [0, 1]")
-        for name in ("maxiter", "n_samples", "recheck_samples"):
+        for name in ("maxiter", "n_samples", "recheck_samples", "workers"):
             if int(getattr(self, name)) < 1:
                 raise StudyOptionsError(f"option {name} must be a positive integer")
         if self.tol <= 0:

@@ -19,13 +19,13 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
-from fuzzywing.kernel import analyze
 from fuzzywing.problem import Problem
 from fuzzywing.study._driver import run_optimizer
 from fuzzywing.study.deterministic import FEAS_TOL, constraint_names
-from fuzzywing.study.model import response_outputs, uncertain_parameters
+from fuzzywing.study.model import uncertain_parameters
 from fuzzywing.study.nlp import BatchedNLP
 from fuzzywing.study.options import StudyOptions
+from fuzzywing.study.parallel import Workers, kernel_outputs, study_workers
 from fuzzywing.study.result import StudyResult
 from uncertainty.montecarlo import draw_uniforms, wilson_interval
 
@@ -48,16 +48,16 @@ class _Samples:
             self.params[key] = dist.frozen().ppf(u[:, d_x + j])
         self.n = n
 
-    def evaluate(self, problem: Problem, X: np.ndarray, names: list[str]
-                 ) -> tuple[np.ndarray, np.ndarray]:
-        """Flutter Mach (D, n) and constraints (D, n, m) at designs ``X`` (D, n_x), one call."""
+    def evaluate(self, problem: Problem, X: np.ndarray, names: list[str],
+                 workers: Workers | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Flutter Mach (D, n) and constraints (D, n, m) at designs ``X`` (D, n_x), one batch."""
         d = X.shape[0]
         xs = (X[:, None, :] + self.offsets[None, :, :]).reshape(d * self.n, -1)
         xs = np.clip(xs, problem.design.lower, problem.design.upper)
         params = {k: np.tile(v, d) for k, v in self.params.items()}
-        resp = analyze(problem, x=xs, params=params)
-        m = resp["flutter_mach"].reshape(d, self.n)
-        g = np.stack([resp.constraints[nm] for nm in names], axis=1).reshape(d, self.n, -1)
+        out = kernel_outputs(problem, xs, params, workers=workers)
+        m = out["flutter_mach"].reshape(d, self.n)
+        g = np.stack([out[f"g.{nm}"] for nm in names], axis=1).reshape(d, self.n, -1)
         return m, g
 
 
@@ -77,9 +77,20 @@ def _chance(g: np.ndarray, opts: StudyOptions, reliability: float) -> np.ndarray
 
 
 def optimize_probabilistic(problem: Problem, options: StudyOptions | None = None, *,
-                           x0: np.ndarray | None = None) -> StudyResult:
-    """Maximize the mean (or mean - k std) flutter Mach number with chance constraints."""
+                           x0: np.ndarray | None = None, workers: Workers | None = None
+                           ) -> StudyResult:
+    """Maximize the mean (or mean - k std) flutter Mach number with chance constraints.
+
+    ``workers`` (:mod:`fuzzywing.study.parallel`) runs the sample batches; without it a pool
+    of ``options.workers`` processes is started for the study when that is above one.
+    """
     opts = options or StudyOptions()
+    with study_workers(workers, opts.workers) as pool:
+        return _optimize(problem, opts, x0, pool)
+
+
+def _optimize(problem: Problem, opts: StudyOptions, x0: np.ndarray | None,
+              workers: Workers | None) -> StudyResult:
     t0 = time.perf_counter()
     reliability = problem.reliability if opts.reliability is None else opts.reliability
     keys = uncertain_parameters(problem, opts.uncertain)
@@ -87,11 +98,11 @@ def optimize_probabilistic(problem: Problem, options: StudyOptions | None = None
     crn = _Samples(problem, keys, opts.n_samples, opts.sampler, opts.seed)
     scale = problem.design.x0
     start = scale if x0 is None else np.asarray(x0, float)
-    m0, _ = crn.evaluate(problem, start[None, :], names)
+    m0, _ = crn.evaluate(problem, start[None, :], names, workers)
     m_ref = abs(float(_statistic(m0, opts)[0])) or 1.0
 
     def h(Z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        m, g = crn.evaluate(problem, Z * scale, names)
+        m, g = crn.evaluate(problem, Z * scale, names, workers)
         return -_statistic(m, opts) / m_ref, _chance(g, opts, reliability)
 
     tol = problem.design.tolerance
@@ -101,11 +112,11 @@ def optimize_probabilistic(problem: Problem, options: StudyOptions | None = None
     res, history = run_optimizer(nlp, np.clip(start / scale, lower, upper), opts,
                                  lambda f: -f * m_ref)
     x = np.clip(res.x * scale, lower * scale, upper * scale)
-    m, g = crn.evaluate(problem, x[None, :], names)
+    m, g = crn.evaluate(problem, x[None, :], names, workers)
     surrogate = _chance(g, opts, reliability)[0]
     constraints = {nm: float(v) for nm, v in zip(names, surrogate, strict=True)}
-    check = recheck(problem, x, opts, names, keys, reliability)
-    responses = sample_means(problem, x, crn)
+    check = recheck(problem, x, opts, names, keys, reliability, workers)
+    responses = sample_means(problem, x, crn, workers)
     responses["flutter_mach_std"] = float(m.std(ddof=1))
     feasible = bool(max(constraints.values(), default=0.0) <= FEAS_TOL
                     and all(p["ci"][1] >= reliability for p in check["probability"].values()))
@@ -118,19 +129,21 @@ def optimize_probabilistic(problem: Problem, options: StudyOptions | None = None
         options={**opts.to_dict(), "reliability": reliability}, check=check)
 
 
-def sample_means(problem: Problem, x: np.ndarray, crn: _Samples) -> dict[str, Any]:
+def sample_means(problem: Problem, x: np.ndarray, crn: _Samples,
+                 workers: Workers | None = None) -> dict[str, Any]:
     """Sample mean of every response at design ``x`` over the inner sample [SI]."""
     xs = np.clip(x[None, :] + crn.offsets, problem.design.lower, problem.design.upper)
-    out = response_outputs(analyze(problem, x=xs, params=crn.params))
+    out = kernel_outputs(problem, xs, crn.params, workers=workers)
     return {k: float(v.mean()) for k, v in out.items() if not k.startswith("g.")}
 
 
 def recheck(problem: Problem, x: np.ndarray, opts: StudyOptions, names: list[str],
-            keys: tuple[str, ...], reliability: float) -> dict[str, Any]:
+            keys: tuple[str, ...], reliability: float, workers: Workers | None = None
+            ) -> dict[str, Any]:
     """Independent random sample at the optimum: ``P(g_i <= 0)`` with Wilson 95 % intervals."""
     seed = np.random.SeedSequence(opts.seed).spawn(3)[2]  # independent of the inner sample
     sample = _Samples(problem, keys, opts.recheck_samples, "random", seed)
-    m, g = sample.evaluate(problem, x[None, :], names)
+    m, g = sample.evaluate(problem, x[None, :], names, workers)
     n = sample.n
     prob = {}
     for j, nm in enumerate(names):

@@ -44,7 +44,8 @@ def level_path(out: Path, alpha: float) -> Path:
 
 def _fingerprint(problem: Problem, options: StudyOptions) -> str:
     data = Path(problem.source).read_bytes()
-    opts = {k: v for k, v in options.to_dict().items() if k != "alpha"}
+    # alpha varies by level; the worker count changes the speed, not the results
+    opts = {k: v for k, v in options.to_dict().items() if k not in ("alpha", "workers")}
     return hashlib.sha256(data + json.dumps(opts, sort_keys=True,
                                             default=str).encode()).hexdigest()[:16]
 

@@ -1,0 +1,89 @@
+"""Kernel batches split over worker processes (fuzzywing.study.parallel)."""
+
+from concurrent.futures import Future
+
+import numpy as np
+import pytest
+
+from fuzzywing import load_problem
+from fuzzywing.exceptions import FuzzyWingError
+from fuzzywing.study import parallel
+from fuzzywing.study.parallel import MIN_PIECE, Workers, kernel_outputs, worker_pool
+
+
+class _CountingExecutor:
+    """Runs tasks at once in this process and counts them (the splitting without processes)."""
+
+    def __init__(self):
+        self.calls = []
+
+    def submit(self, fn, *args):
+        self.calls.append(args[1].shape[0])
+        f = Future()
+        f.set_result(fn(*args))
+        return f
+
+
+#: Outputs that depend on the other samples of their batch: the discrete gust's output time grid
+#: is shared by a batch (its step follows the batch's highest frequency), which moves the
+#: sampled peak by up to about 1e-4 relative.
+BATCH_DEPENDENT = {"stress_gust", "stress_gust_discrete", "g.stress_gust"}
+
+
+def _assert_same(got, want):
+    assert got.keys() == want.keys()
+    for k in want:
+        rtol = 2e-4 if k in BATCH_DEPENDENT else 1e-12
+        np.testing.assert_allclose(got[k], want[k], rtol=rtol, err_msg=k)
+
+
+def _batch(b, seed=0):
+    prob = load_problem("example1")
+    rng = np.random.default_rng(seed)
+    x = prob.design.x0 * (1 + 0.02 * rng.uniform(-1, 1, (b, 2)))
+    params = {"material.youngs_modulus": prob.value("material.youngs_modulus")
+              * (1 + 0.01 * rng.standard_normal(b)),
+              "flight.density": prob.value("flight.density")}  # a float is passed to all
+    return prob, x, params
+
+
+def test_pieces_join_in_order_and_equal_one_batch():
+    prob, x, params = _batch(2 * MIN_PIECE + 5)
+    ex = _CountingExecutor()
+    split = kernel_outputs(prob, x, params, workers=Workers(ex, 3),
+                           options={"flutter_modes": 4})
+    whole = kernel_outputs(prob, x, params, options={"flutter_modes": 4})
+    assert len(ex.calls) == 2 and sum(ex.calls) == x.shape[0]  # 37 samples: 2 pieces of >= 16
+    _assert_same(split, whole)
+
+
+def test_small_batches_stay_in_this_process():
+    prob, x, params = _batch(MIN_PIECE + 3)
+    ex = _CountingExecutor()
+    kernel_outputs(prob, x, params, workers=Workers(ex, 2))
+    assert ex.calls == []
+
+
+def test_worker_pool_of_processes_gives_the_serial_outputs():
+    # real spawned processes with single-threaded BLAS; the parent's variables are restored
+    import os
+
+    before = os.environ.get("OPENBLAS_NUM_THREADS")
+    prob, x, params = _batch(2 * MIN_PIECE, seed=1)
+    with worker_pool(2) as workers:
+        assert os.environ.get("OPENBLAS_NUM_THREADS") == before
+        pooled = kernel_outputs(prob, x, params, workers=workers)
+        pids = {f.result() for f in [workers.executor.submit(parallel._ready)
+                                     for _ in range(4)]}
+        assert os.getpid() not in pids
+    _assert_same(pooled, kernel_outputs(prob, x, params))
+
+
+def test_bad_worker_counts_are_refused():
+    with pytest.raises(FuzzyWingError, match="positive"):
+        with worker_pool(0):
+            pass
+    with pytest.raises(FuzzyWingError, match=">= 1"):
+        Workers(_CountingExecutor(), 0)
+    with worker_pool(1) as none:
+        assert none is None
