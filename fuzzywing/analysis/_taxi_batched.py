@@ -30,12 +30,10 @@ samples together:
   every chunk end and in every visited chunk (elsewhere the bounds prove it); a sample for
   which it fails, or whose step matrix is not safely diagonalizable, is handed back to the
   per-sample path (the reference, which integrates it step by step);
-* the maximum stress is found exactly with few evaluations of the structural model: the
-  seminorm bound ``sum_i |q_i| s(phi_i)`` of every visited step is kept (rounded up to
-  float32), the lower bound is raised by the exact stress at the steps of largest bound, and
-  only the visited chunks holding steps whose bound exceeds it are computed again (from the
-  stored start state), where the tighter bound about the direction of the lower bound picks the
-  steps to evaluate (the bound argument of :func:`~fuzzywing.analysis._dynamics.max_stress`).
+* the maximum stress is found exactly with few evaluations of the structural model: in the
+  visited chunks only the steps whose tight bound (about the direction ``d`` of the best chunk
+  end, ``s(q) <= |a| s(d) + sum_i |q_i - a d_i| s(phi_i)``, the bound argument of
+  :func:`~fuzzywing.analysis._dynamics.max_stress`) exceeds the lower bound are evaluated.
 
 The result equals the per-sample path to rounding (tested to 1e-10 relative).
 """
@@ -456,10 +454,11 @@ def batched_locked_taxi(*, ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: 
     need |= np.any(tire_ub > tmax[:, None, :], axis=2)
     need &= good[:, None]
 
-    # -- pass 2: the needed chunks step by step (exact tire forces, checks, stress bounds) ----
-    bound = np.zeros((b, k1), dtype=np.float32)   # rounded up: still an upper bound
-    chunk_top = np.zeros((b, nch))
-    chunk_q = np.zeros((b, nch, n))
+    # -- pass 2: the needed chunks step by step: exact tire forces and checks, and the steps
+    # whose tight stress bound (about the best chunk end d_end) exceeds the lower bound -------
+    thresh = lower * (1.0 + 1e-12)
+    cand: list[list[tuple[np.ndarray, np.ndarray]]] = [[] for _ in range(b)]  # (q, bound)
+    count = np.zeros(b, dtype=int)
     for idx, sb, ckpt, rr_at in subs:
         lim = fr[idx] * (1.0 + CHECK_TOL) + CHECK_TOL
         for ci in np.flatnonzero(need[idx].any(axis=0)).tolist():
@@ -476,95 +475,73 @@ def batched_locked_taxi(*, ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: 
             tmax[sidx] = np.maximum(tmax[sidx], tire.max(axis=2))
             ok[sidx] &= (np.all(np.abs(out[:, fo_rows]) <= lim[rows][:, :, None], axis=(1, 2))
                          & np.all(tire >= -CHECK_TOL * t0[sidx][:, :, None], axis=(1, 2)))
-            bnd = np.matmul(per_mode[sidx][:, None, :], np.abs(q))[:, 0]  # (rows, L)
-            bound[sidx, k0 + 1:ke + 1] = np.nextafter(bnd.astype(np.float32),
-                                                      np.float32(np.inf))
-            top = np.argmax(bnd, axis=1)
-            ar = np.arange(rows.size)
-            chunk_top[sidx, ci] = bnd[ar, top]
-            chunk_q[sidx, ci] = q[ar, :, top]
+            pm = per_mode[sidx][:, None, :]
+            a_s = np.matmul(d_end[sidx][:, None, :], q)[:, 0] / dd_end[sidx][:, None]
+            tight = np.minimum(
+                np.matmul(pm, np.abs(q))[:, 0],
+                np.abs(a_s) * lower[sidx][:, None]
+                + np.matmul(pm, np.abs(q - a_s[:, None, :] * d_end[sidx][:, :, None]))[:, 0])
+            keep = tight > thresh[sidx][:, None]
+            for j in np.flatnonzero(keep.any(axis=1)).tolist():
+                sel = keep[j]
+                cand[int(sidx[j])].append((q[j][:, sel].T, tight[j, sel]))
+                count[sidx[j]] += int(sel.sum())
     peak_tire = tmax.copy()
-    bad = ~good | (~ok if method != "linear" else np.zeros(b, dtype=bool))
+    fallback = ~good | (~ok if method != "linear" else np.zeros(b, dtype=bool))
     locked = ok & good
-    fallback = bad
+    peak = lower.copy()
 
-    # -- the samples the locked solution does not fit: per-sample path, full histories --------
-    hist: dict[int, np.ndarray] = {}
+    # -- the samples the locked solution does not fit: the per-sample path, whose history
+    # gives its own lower bound and candidates ------------------------------------------------
     converged = True
+    hist: dict[int, np.ndarray] = {}
     for sidx in np.flatnonzero(fallback).tolist():
         r_s = _runway_chunk(profile, v[sidx:sidx + 1], dist[sidx:sidx + 1], t)[0]
         x_s, tire_s, _, locked[sidx], stepped[sidx], conv = simulate(int(sidx), r_s)
         converged = converged and conv
         peak_tire[sidx] = tire_s.max(axis=1)
-        q_s = np.asarray(x_s[iq:])
-        hist[int(sidx)] = q_s
-        bnd = per_mode[sidx] @ np.abs(q_s)
-        bound[sidx] = np.nextafter(bnd.astype(np.float32), np.float32(np.inf))
-        for ci, k0 in enumerate(starts):
-            seg = bnd[k0 + 1:min(k0 + CHUNK, k1 - 1) + 1]
-            j = k0 + 1 + int(np.argmax(seg))
-            chunk_top[sidx, ci] = bnd[j]
-            chunk_q[sidx, ci] = q_s[:, j]
+        hist[sidx] = np.asarray(x_s[iq:])
+        cand[sidx], count[sidx] = [], 0
+    if hist:
+        probe = np.zeros((b, n, 1))
+        for sidx, q_s in hist.items():
+            probe[sidx, :, 0] = q_s[:, np.argmax(per_mode[sidx] @ np.abs(q_s))]
+        s_probe = stress_history(stress, probe)[:, 0]
+        for sidx, q_s in hist.items():
+            d_s, best_s = probe[sidx, :, 0], s_probe[sidx]
+            peak[sidx] = best_s
+            a_s = (d_s @ q_s) / max(float(d_s @ d_s), np.finfo(float).tiny)
+            tight = np.minimum(per_mode[sidx] @ np.abs(q_s), np.abs(a_s) * best_s
+                               + per_mode[sidx] @ np.abs(q_s - a_s[None, :] * d_s[:, None]))
+            keep = tight > best_s * (1.0 + 1e-12)
+            if np.any(keep):
+                cand[sidx] = [(q_s[:, keep].T, tight[keep])]
+                count[sidx] = int(keep.sum())
 
-    # -- lower bound: the best chunk end, and the exact stress at the largest bounds ----------
-    m_top = min(TOP_CHUNKS, nch)
-    pick = np.argsort(-chunk_top, axis=1)[:, :m_top]
-    q_top = np.take_along_axis(chunk_q, pick[:, :, None], axis=1)  # (B, m, n)
-    q_top = np.concatenate([q_top, d_end[:, None, :]], axis=1)
-    q_top[fallback, -1] = 0.0  # the chunk ends of a fallback sample are not its states
-    vals = stress_history(stress, np.ascontiguousarray(np.transpose(q_top, (0, 2, 1))))
-    best = vals.max(axis=1)
-    d = q_top[np.arange(b), np.argmax(vals, axis=1)]          # s(d) = best
-    dd = np.maximum(np.einsum("bn,bn->b", d, d), np.finfo(float).tiny)
-    thresh = best * (1.0 + 1e-12)
-
-    # -- pass 3: the needed chunks that can beat it; the tight bound picks the steps ---------
-    cand: list[list[np.ndarray]] = [[] for _ in range(b)]
-    count = np.zeros(b, dtype=int)
-
-    def collect(sidx_all: np.ndarray, q: np.ndarray, live: np.ndarray) -> None:
-        """Keep the steps ``live`` (b', L) of ``q`` (b', n, L) whose tight bound beats it."""
-        pm = per_mode[sidx_all][:, None, :]
-        bnd = np.matmul(pm, np.abs(q))[:, 0]
-        dir_ = d[sidx_all][:, :, None]
-        a_s = np.matmul(d[sidx_all][:, None, :], q)[:, 0] / dd[sidx_all][:, None]
-        rest = np.matmul(pm, np.abs(q - a_s[:, None, :] * dir_))[:, 0]
-        tight = np.minimum(bnd, np.abs(a_s) * best[sidx_all][:, None] + rest)
-        keep = live & (tight > thresh[sidx_all][:, None])
-        for j in np.flatnonzero(keep.any(axis=1)):
-            sel = q[j][:, keep[j]].T
-            s = int(sidx_all[j])
-            cand[s].append(sel)
-            count[s] += sel.shape[0]
-
-    for idx, sb, ckpt, rr_at in subs:
-        for ci in np.flatnonzero(need[idx].any(axis=0)).tolist():
-            k0 = starts[ci]
-            ke = min(k0 + CHUNK, k1 - 1)
-            live = bound[idx, k0 + 1:ke + 1] > thresh[idx][:, None]
-            live &= ~fallback[idx][:, None]
-            rows = np.flatnonzero(live.any(axis=1))
-            if rows.size == 0:
-                continue
-            sidx_all = idx[rows]
-            xi = ckpt[rows, ci].copy()
-            rr = rr_at(k0, ke)[rows]
-            y = sb.run_chunk(xi, rr, rows)
-            q = np.matmul(sb.gq[rows], y)
-            collect(sidx_all, q, live[rows])
-    for sidx, q_s in hist.items():
-        live = bound[sidx:sidx + 1] > thresh[sidx]
-        collect(np.array([sidx]), q_s[None], live)
-
-    # -- exact stress at the candidates, in blocks of columns over the batch ------------------
-    peak = best.copy()
-    flat = [np.concatenate(cs, axis=0) if cs else np.zeros((0, n)) for cs in cand]
-    for i in range(0, int(count.max(initial=0)), 256):
-        rows = np.flatnonzero(count > i)
-        width = min(256, int(count[rows].max()) - i)
+    # -- exact stress at the candidates, largest bound first, until the bound of the next is
+    # below the best value found (blocks of columns over the batch, doubling) -----------------
+    qs, bs_ = [], []
+    for cs in cand:
+        if cs:
+            qv = np.concatenate([c[0] for c in cs], axis=0)
+            bv = np.concatenate([c[1] for c in cs])
+            order = np.argsort(-bv)
+            qs.append(qv[order])
+            bs_.append(bv[order])
+        else:
+            qs.append(np.zeros((0, n)))
+            bs_.append(np.zeros(0))
+    pos, width = 0, 16
+    while True:
+        rows = [s_ for s_ in np.flatnonzero(count > pos).tolist()
+                if bs_[s_][pos] > peak[s_] * (1.0 + 1e-12)]
+        if not rows:
+            break
         qc = np.zeros((b, n, width))
-        for s in rows:
-            blk = flat[s][i:i + width]
-            qc[s, :, :blk.shape[0]] = blk.T
+        for s_ in rows:
+            blk = qs[s_][pos:pos + width]
+            qc[s_, :, :blk.shape[0]] = blk.T
         peak = np.maximum(peak, stress_history(stress, qc).max(axis=1))
+        pos += width
+        width *= 2
     return peak, peak_tire, locked, stepped, converged

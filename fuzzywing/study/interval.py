@@ -24,7 +24,7 @@ from fuzzywing.study.deterministic import FEAS_TOL, constraint_names
 from fuzzywing.study.model import KernelModel, design_fuzzy, uncertain_parameters
 from fuzzywing.study.nlp import BatchedNLP
 from fuzzywing.study.options import StudyOptions
-from fuzzywing.study.parallel import Workers, study_workers
+from fuzzywing.study.parallel import MIN_PIECE, Workers, study_workers
 from fuzzywing.study.result import StudyResult
 from uncertainty import Interval, propagate_interval
 
@@ -59,6 +59,13 @@ def interval_responses(problem: Problem, x: np.ndarray, opts: StudyOptions,
     res = propagate_interval(model, inputs, method=opts.propagation, progress=False)
     bounds = {k: (float(np.min(iv.lo)), float(np.max(iv.hi))) for k, iv in res.bounds.items()}
     return bounds, int(res.nfev), res
+
+
+def _box_task(problem: Problem, x: np.ndarray, opts: StudyOptions
+              ) -> tuple[dict[str, tuple[float, float]], int]:
+    """One box propagation in a worker: its bounds and kernel samples."""
+    bounds, n, _ = interval_responses(problem, x, opts)
+    return bounds, n
 
 
 def _ordering(lo: float, hi: float, opts: StudyOptions) -> float:
@@ -98,11 +105,25 @@ def _optimize(problem: Problem, opts: StudyOptions, x0: np.ndarray | None,
     names = constraint_names(problem)
     evaluations = 0
 
+    per_box = 0  # kernel samples of one box propagation
+
     def bounds_at(x: np.ndarray) -> dict[str, tuple[float, float]]:
-        nonlocal evaluations
+        nonlocal evaluations, per_box
         b, n, _ = interval_responses(problem, x, opts, workers)
         evaluations += n
+        per_box = n
         return b
+
+    def boxes(xs: np.ndarray) -> list[dict[str, tuple[float, float]]]:
+        nonlocal evaluations
+        # boxes too small to split over the workers (the sensitivity method's few points)
+        # run whole, one per worker; large ones (vertices) are split inside
+        if workers is None or len(xs) < 2 or per_box >= workers.count * MIN_PIECE:
+            return [bounds_at(x) for x in xs]
+        futures = [workers.executor.submit(_box_task, problem, x, opts) for x in xs]
+        out = [f.result() for f in futures]
+        evaluations += sum(n for _, n in out)
+        return [b for b, _ in out]
 
     b0 = bounds_at(start)
     m_ref = abs(_ordering(*b0["flutter_mach"], opts)) or 1.0
@@ -110,8 +131,7 @@ def _optimize(problem: Problem, opts: StudyOptions, x0: np.ndarray | None,
     def h(Z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         f = np.empty(Z.shape[0])
         g = np.empty((Z.shape[0], len(names)))
-        for i, z in enumerate(Z):
-            b = bounds_at(z * scale)
+        for i, b in enumerate(boxes(Z * scale)):
             f[i] = -_ordering(*b["flutter_mach"], opts) / m_ref
             g[i] = [b[f"g.{n}"][1] for n in names]
         return f, g

@@ -87,3 +87,18 @@ def test_bad_worker_counts_are_refused():
         Workers(_CountingExecutor(), 0)
     with worker_pool(1) as none:
         assert none is None
+
+
+def test_interval_study_on_workers_equals_the_serial_one():
+    # the sensitivity method's boxes are small: they run whole, one per worker
+    from fuzzywing.study import StudyOptions
+    from fuzzywing.study.interval import optimize_interval
+
+    prob = load_problem("example1")
+    opts = StudyOptions(propagation="sensitivity", maxiter=2, recheck_samples=64)
+    serial = optimize_interval(prob, opts)
+    with worker_pool(2) as workers:
+        pooled = optimize_interval(prob, opts, workers=workers)
+    np.testing.assert_allclose(pooled.x, serial.x, rtol=1e-12)
+    assert pooled.objective == pytest.approx(serial.objective, rel=1e-12)
+    assert pooled.nfev == serial.nfev
