@@ -172,7 +172,8 @@ def check_box(problem: Problem, x: np.ndarray, opts: StudyOptions, names: list[s
     keys = uncertain_parameters(problem, opts.uncertain)
     inputs = _box(problem, x, opts.alpha, keys)
     rng = np.random.default_rng(np.random.SeedSequence(opts.seed).spawn(2)[1])
-    n = int(opts.recheck_samples)
+    # a crisp box (alpha = 1 with crisp data) is one point: it is checked once
+    n = int(opts.recheck_samples) if any(isinstance(v, Interval) for v in inputs.values()) else 1
     samples = {k: (rng.uniform(v.lo.item(), v.hi.item(), n) if isinstance(v, Interval)
                    else np.full(n, v)) for k, v in inputs.items()}
     out = KernelModel(problem, x, workers=workers)(samples)  # the propagations' input split

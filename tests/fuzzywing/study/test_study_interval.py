@@ -65,3 +65,5 @@ def test_alpha_one_is_the_deterministic_optimum(example1):
     np.testing.assert_allclose(crisp.x, det.x, rtol=1e-6)
     lo, hi = crisp.responses["flutter_mach"]
     assert lo == hi == pytest.approx(det.objective, rel=1e-9)
+    # a crisp box is one point: it is checked once, not recheck_samples times
+    assert crisp.check["samples"] == 1 and crisp.check["violations"] == 0
