@@ -31,6 +31,7 @@ from fuzzywing.io import atomic_write_json, atomic_write_text
 from fuzzywing.problem import Problem, load_problem
 from fuzzywing.study.interval import optimize_interval
 from fuzzywing.study.options import StudyOptions
+from fuzzywing.study.parallel import Workers, worker_pool
 
 __all__ = ["SweepResult", "level_path", "level_table", "nested_lower_bounds", "run_sweep"]
 
@@ -50,12 +51,13 @@ def _fingerprint(problem: Problem, options: StudyOptions) -> str:
                                             default=str).encode()).hexdigest()[:16]
 
 
-def _level_task(source: str, options: dict[str, Any]) -> dict[str, Any]:
+def _level_task(source: str, options: dict[str, Any], workers: Workers | None = None
+                ) -> dict[str, Any]:
     """Run one level (in this process or a worker); returns its JSON summary."""
     problem = load_problem(source)
     opts = StudyOptions(**{k: (tuple(v) if k == "uncertain" and isinstance(v, list) else v)
                            for k, v in options.items()})
-    result = optimize_interval(problem, opts)
+    result = optimize_interval(problem, opts, workers=workers)
     summary = result.summary()
     summary["x_si"] = result.x.tolist()
     summary["x_bounds_si"] = result.x_bounds.tolist() if result.x_bounds is not None else None
@@ -107,7 +109,9 @@ def run_sweep(problem: Problem, alphas: Sequence[float], options: StudyOptions |
     alphas : sequence of float
         Alpha levels in [0, 1].
     options : StudyOptions, optional
-        Study options; ``alpha`` is set per level.
+        Study options; ``alpha`` is set per level. Without ``executor`` the levels run in
+        turn and ``options.workers`` processes share each level's kernel batches; with one,
+        each level runs in a single process of the executor.
     out : path, optional
         Folder of the per-level results, the manifest and the summary table.
     resume : bool
@@ -164,12 +168,17 @@ def run_sweep(problem: Problem, alphas: Sequence[float], options: StudyOptions |
                disable=not progress)
     try:
         if executor is None:
-            for a in todo:
-                store(a, _level_task(problem.source, opts.replace(alpha=a).to_dict()))
-                bar.update()
+            # levels in turn; their kernel batches on one pool of opts.workers processes
+            with worker_pool(opts.workers if todo else 1) as pool:
+                for a in todo:
+                    store(a, _level_task(problem.source, opts.replace(alpha=a).to_dict(),
+                                         pool))
+                    bar.update()
         else:
+            # levels in parallel, each in one process of the executor (no pools inside)
             futures = {a: executor.submit(_level_task, problem.source,
-                                          opts.replace(alpha=a).to_dict()) for a in todo}
+                                          opts.replace(alpha=a, workers=1).to_dict())
+                       for a in todo}
             for a in todo:  # in level order: every level is stored as soon as it is awaited
                 store(a, futures[a].result())
                 bar.update()

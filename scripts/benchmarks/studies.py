@@ -1,8 +1,11 @@
 """Speed of the studies: compare_methods (both examples, full settings) and alpha sweeps.
 
-Figures: ``compare_example1_seconds`` (target <= 60 s), ``compare_example2_seconds`` (target
-<= 900 s), ``sweep5_example1_serial_seconds`` (target <= 120 s), ``sweep5_example1_dask2_seconds``
-(a Dask LocalCluster with 2 worker processes on loopback) and the speed-up of Dask over serial.
+Figures: ``compare_example1_seconds`` (target <= 60 s) and ``compare_example2_seconds`` (target
+<= 900 s), both with the script's default of one worker process per core; the 5-level Example 1
+sweep (target <= 120 s) three ways: ``sweep5_example1_seconds`` (levels in turn, kernel batches
+on one worker process per core), ``sweep5_example1_one_process_seconds`` (everything in this
+process, the serial reference) and ``sweep5_example1_dask2_seconds`` (a Dask LocalCluster with
+2 worker processes on loopback, levels in parallel), with the speed-ups over the serial run.
 Set ``FUZZYWING_BENCH_SKIP_EXAMPLE2=1`` to leave out the long Example 2 run.
 """
 
@@ -26,6 +29,7 @@ def _timed(args: list[str]) -> float:
 
 def run() -> dict[str, float | str]:
     import fuzzywing
+    from fuzzywing.study import StudyOptions
     from fuzzywing.study.sweep import run_sweep
 
     out: dict[str, float | str] = {}
@@ -37,10 +41,15 @@ def run() -> dict[str, float | str]:
                 ["scripts/compare_methods.py", "--example", "2", "--out", f"{tmp}/e2"])
         problem = fuzzywing.load_problem("example1")
         alphas = (0.0, 0.25, 0.5, 0.75, 1.0)
+        cores = os.cpu_count() or 1
+        t0 = time.perf_counter()
+        run_sweep(problem, alphas, StudyOptions(workers=cores), out=f"{tmp}/s0", progress=False)
+        out["sweep5_example1_seconds"] = round(time.perf_counter() - t0, 2)
         t0 = time.perf_counter()
         run_sweep(problem, alphas, out=f"{tmp}/s1", progress=False)
         serial = time.perf_counter() - t0
-        out["sweep5_example1_serial_seconds"] = round(serial, 2)
+        out["sweep5_example1_one_process_seconds"] = round(serial, 2)
+        out["sweep5_workers_speedup"] = round(serial / out["sweep5_example1_seconds"], 2)
         try:
             from distributed import Client, LocalCluster
         except ImportError:  # pragma: no cover
