@@ -29,7 +29,7 @@ from fuzzywing.io import atomic_write_json, atomic_write_text
 from fuzzywing.report import comparison_table, plot_convergence, to_markdown
 from fuzzywing.study import StudyOptions, optimize_deterministic
 from fuzzywing.study.interval import optimize_interval
-from fuzzywing.study.parallel import worker_pool
+from fuzzywing.study.parallel import MIN_PIECE, worker_pool
 from fuzzywing.study.probabilistic import optimize_probabilistic
 
 #: Settings per example: full and quick. One Example 2 analysis with its load cases costs about
@@ -63,9 +63,12 @@ def main(argv: list[str] | None = None) -> int:
     opts = StudyOptions(method=args.method, qp_solver=args.qp_solver, seed=args.seed,
                         workers=args.workers, **SETTINGS[(args.example, args.quick)])
     t0 = time.perf_counter()
-    with worker_pool(opts.workers) as workers:  # one pool for the three studies
+    # one pool for the three studies; an Example 2 analysis (~0.1 s) is worth a worker even for
+    # one sample, Example 1's (a few ms) only in pieces of MIN_PIECE samples
+    min_piece = 1 if args.example == "2" else MIN_PIECE
+    with worker_pool(opts.workers, min_piece) as workers:
         results = {
-            "deterministic": optimize_deterministic(problem, opts),
+            "deterministic": optimize_deterministic(problem, opts, workers=workers),
             "probabilistic": optimize_probabilistic(problem, opts, workers=workers),
             "interval": optimize_interval(problem, opts, workers=workers),
         }

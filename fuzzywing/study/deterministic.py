@@ -19,6 +19,7 @@ from fuzzywing.study._driver import run_optimizer
 from fuzzywing.study.model import response_outputs
 from fuzzywing.study.nlp import BatchedNLP
 from fuzzywing.study.options import StudyOptions
+from fuzzywing.study.parallel import Workers, kernel_outputs
 from fuzzywing.study.result import StudyResult
 
 __all__ = ["constraint_names", "optimize_deterministic"]
@@ -34,7 +35,8 @@ def constraint_names(problem: Problem, params: Mapping[str, Any] | None = None) 
 
 def optimize_deterministic(problem: Problem, options: StudyOptions | None = None, *,
                            x0: np.ndarray | None = None,
-                           params: Mapping[str, Any] | None = None) -> StudyResult:
+                           params: Mapping[str, Any] | None = None,
+                           workers: Workers | None = None) -> StudyResult:
     """Maximize the nominal flutter Mach number of ``problem``.
 
     Parameters
@@ -47,6 +49,9 @@ def optimize_deterministic(problem: Problem, options: StudyOptions | None = None
         Start design [SI]; default the problem's initial design.
     params : Mapping, optional
         Parameter values [SI] overriding the nominal ones (e.g. one alpha = 1 cut).
+    workers : Workers, optional
+        Runs the finite-difference batches (:mod:`fuzzywing.study.parallel`); they are
+        small, so only a ``min_piece`` of 1 splits them (worth it for the FE wing).
     """
     opts = options or StudyOptions()
     t0 = time.perf_counter()
@@ -57,7 +62,7 @@ def optimize_deterministic(problem: Problem, options: StudyOptions | None = None
     m_ref = float(first["flutter_mach"][0]) or 1.0
 
     def h(Z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        out = response_outputs(analyze(problem, x=Z * scale, params=params))
+        out = kernel_outputs(problem, Z * scale, params, workers=workers)
         g = np.stack([out[f"g.{n}"] for n in names], axis=1)
         return -out["flutter_mach"] / m_ref, g
 

@@ -24,7 +24,7 @@ from fuzzywing.study.deterministic import FEAS_TOL, constraint_names
 from fuzzywing.study.model import KernelModel, design_fuzzy, uncertain_parameters
 from fuzzywing.study.nlp import BatchedNLP
 from fuzzywing.study.options import StudyOptions
-from fuzzywing.study.parallel import MIN_PIECE, Workers, study_workers
+from fuzzywing.study.parallel import Workers, study_workers
 from fuzzywing.study.result import StudyResult
 from uncertainty import Interval, propagate_interval
 
@@ -118,7 +118,7 @@ def _optimize(problem: Problem, opts: StudyOptions, x0: np.ndarray | None,
         nonlocal evaluations
         # boxes too small to split over the workers (the sensitivity method's few points)
         # run whole, one per worker; large ones (vertices) are split inside
-        if workers is None or len(xs) < 2 or per_box >= workers.count * MIN_PIECE:
+        if workers is None or len(xs) < 2 or per_box >= workers.count * workers.min_piece:
             return [bounds_at(x) for x in xs]
         futures = [workers.executor.submit(_box_task, problem, x, opts) for x in xs]
         out = [f.result() for f in futures]

@@ -52,14 +52,20 @@ class Workers:
         ``get_executor()``).
     count : int
         Pieces per batch, >= 1.
+    min_piece : int
+        Fewest samples per piece (default :data:`MIN_PIECE`, for kernels of a few milliseconds
+        per sample; 1 suits the finite-element wing, whose analysis costs about 0.1 s).
     """
 
     executor: Executor
     count: int
+    min_piece: int = MIN_PIECE
 
     def __post_init__(self) -> None:
         if int(self.count) < 1:
             raise FuzzyWingError(f"worker count must be >= 1, got {self.count}")
+        if int(self.min_piece) < 1:
+            raise FuzzyWingError(f"min_piece must be >= 1, got {self.min_piece}")
 
 
 def _ready() -> int:
@@ -67,7 +73,7 @@ def _ready() -> int:
 
 
 @contextmanager
-def worker_pool(count: int) -> Iterator[Workers | None]:
+def worker_pool(count: int, min_piece: int = MIN_PIECE) -> Iterator[Workers | None]:
     """``count`` worker processes for the duration of the block (``None`` for one).
 
     The workers are started at once, with the thread-count variables of the numeric libraries
@@ -94,7 +100,7 @@ def worker_pool(count: int) -> Iterator[Workers | None]:
             else:
                 os.environ[k] = v
     try:
-        yield Workers(pool, count)
+        yield Workers(pool, count, min_piece)
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
 
@@ -133,8 +139,8 @@ def kernel_outputs(problem: Problem, x: np.ndarray, params: Mapping[str, Any] | 
     options : Mapping, optional
         Overrides of the problem's options.
     workers : Workers, optional
-        Split the batch into ``workers.count`` pieces (of at least :data:`MIN_PIECE` samples)
-        run by ``workers.executor``; ``None`` runs it here.
+        Split the batch into ``workers.count`` pieces (of at least ``workers.min_piece``
+        samples) run by ``workers.executor``; ``None`` runs it here.
 
     Returns
     -------
@@ -144,7 +150,7 @@ def kernel_outputs(problem: Problem, x: np.ndarray, params: Mapping[str, Any] | 
     x = np.atleast_2d(np.asarray(x, float))
     b = x.shape[0]
     params = dict(params or {})
-    pieces = 1 if workers is None else min(workers.count, b // MIN_PIECE)
+    pieces = 1 if workers is None else min(workers.count, b // workers.min_piece)
     if pieces <= 1:
         return _outputs_task(problem, x, params, options)
     assert workers is not None
