@@ -21,6 +21,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import re
+import weakref
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -163,67 +164,144 @@ def _design(problem: Problem, x: Any) -> np.ndarray:
     return arr
 
 
-def _params(problem: Problem, params: Mapping[str, Any] | None, b: int) -> tuple[
-        _BatchParams, int]:
+def _params(problem: Problem, params: Mapping[str, Any] | None, b: int,
+            prepared: _Prepared | None = None) -> tuple[_BatchParams, int]:
+    prepared = prepared or _prepared(problem)
     given = dict(params or {})
     unknown = [k for k in given if k not in problem.params]
     if unknown:
         raise UnknownNameError("parameter", unknown[0], list(problem.params))
     quantities = model_schema(problem.model)[0] if given else {}
     out: dict[str, Any] = {}
-    for key, p in problem.params.items():
-        if key in given:
-            value = np.asarray(given[key], float)
-            if value.ndim > 1:
-                raise DomainError(f"parameter {key} must be a float or an array (B,), found "
-                                  f"shape {value.shape}", quantity=key)
-            section, _, name = key.rpartition(".")
-            spec = quantities.get(section, {}).get(name)
-            if not np.all(np.isfinite(value)):
-                raise DomainError(f"parameter {key} must be finite", quantity=key)
-            if spec is not None and spec.positive and np.any(value <= 0):
-                raise DomainError(f"parameter {key} must be positive", quantity=key)
-            if spec is not None and spec.nonnegative and np.any(value < 0):
-                raise DomainError(f"parameter {key} must be non-negative", quantity=key)
-            if spec is not None and spec.upper is not None and np.any(value > spec.upper):
-                raise DomainError(f"parameter {key} must not exceed {spec.upper:g}",
-                                  quantity=key)
-            out[key] = value
-        else:
-            out[key] = p.value  # nominal: a float, or list-valued data (not batched)
+    for key, raw in given.items():
+        value = np.asarray(raw, float)
+        if value.ndim > 1:
+            raise DomainError(f"parameter {key} must be a float or an array (B,), found "
+                              f"shape {value.shape}", quantity=key)
+        section, _, name = key.rpartition(".")
+        spec = quantities.get(section, {}).get(name)
+        if not np.all(np.isfinite(value)):
+            raise DomainError(f"parameter {key} must be finite", quantity=key)
+        if spec is not None and spec.positive and np.any(value <= 0):
+            raise DomainError(f"parameter {key} must be positive", quantity=key)
+        if spec is not None and spec.nonnegative and np.any(value < 0):
+            raise DomainError(f"parameter {key} must be non-negative", quantity=key)
+        if spec is not None and spec.upper is not None and np.any(value > spec.upper):
+            raise DomainError(f"parameter {key} must not exceed {spec.upper:g}",
+                              quantity=key)
+        out[key] = value
     try:
-        bb = np.broadcast_shapes((b,), *(np.shape(out[k]) for k in given))
+        bb = np.broadcast_shapes((b,), *(np.shape(v) for v in out.values()))
     except ValueError as exc:
         raise DomainError(f"batch sizes of x and params do not agree: {exc}",
                           quantity="params") from exc
     batch = int(bb[0])
-    arrays = {k: np.broadcast_to(out[k], (batch,)) for k in given}
-    return _BatchParams(arrays, {k: v for k, v in out.items() if k not in given}, batch), batch
+    # given ones in the order given, then the nominal ones in the problem's order
+    arrays = {k: np.broadcast_to(v, (batch,)) for k, v in out.items()}
+    keys = (*arrays, *(k for k in prepared.keys if k not in arrays)) if arrays else \
+        prepared.keys
+    return _BatchParams(arrays, prepared, batch, keys), batch
+
+
+class _Prepared:
+    """What the kernel derives from a problem's parameters alone, made once per problem.
+
+    A :class:`~fuzzywing.problem.Problem` is immutable, so its parameter keys, nominal values,
+    limits and their units can be read once and reused by every call of :func:`analyze`.
+
+    Attributes
+    ----------
+    keys : tuple of str
+        Parameter keys in the problem's order.
+    rows : dict[str, int]
+        Row of each scalar parameter in :attr:`values`.
+    values : numpy.ndarray, shape (n_scalar,)
+        Nominal values of the scalar parameters [SI].
+    data : dict[str, numpy.ndarray]
+        List-valued parameters (not batched), as stored.
+    limits : tuple of (str, str, str, int)
+        ``(name, key, form, index)`` of every ``limits.*`` key in the problem's order:
+        form ``"lower"``/``"upper"`` for ``frequency_<index+1>_*``, ``"flutter"`` for
+        ``flutter_mach_lower``, else ``"ratio"`` (``r / r^u - 1``).
+    limit_units : dict[str, str]
+        The problem file's unit of each limit with one, by limit name.
+
+    """
+
+    def __init__(self, problem: Problem) -> None:
+        self.keys: tuple[str, ...] = tuple(problem.params)
+        values = {k: p.value for k, p in problem.params.items()}
+        self.data = {k: v for k, v in values.items() if isinstance(v, np.ndarray)}
+        scalar = [k for k in self.keys if k not in self.data]
+        self.rows = {k: i for i, k in enumerate(scalar)}
+        self.values = np.array([float(values[k]) for k in scalar])
+        limits = []
+        for key in self.keys:
+            if not key.startswith("limits."):
+                continue
+            name = key.removeprefix("limits.")
+            m = _FREQ_LIMIT.match(name)
+            if m:
+                limits.append((name, key, m.group(2), int(m.group(1)) - 1))
+            elif name == "flutter_mach_lower":
+                limits.append((name, key, "flutter", -1))
+            else:
+                limits.append((name, key, "ratio", -1))
+        self.limits: tuple[tuple[str, str, str, int], ...] = tuple(limits)
+        self.limit_units = {k.removeprefix("limits."): p.unit for k, p in problem.params.items()
+                            if k.startswith("limits.") and p.unit}
+        self._display: dict[tuple[tuple[str, str], ...], dict[str, str]] = {}
+
+    def display_units(self, units: Mapping[str, str]) -> dict[str, str]:
+        """:func:`_display_units` of these limits, remembered per set of responses."""
+        key = tuple(units.items())
+        out = self._display.get(key)
+        if out is None:
+            out = self._display[key] = _limit_display_units(self.limit_units, units)
+        return dict(out)
+
+
+#: Prepared data by ``id`` of a live problem (with a weak reference that drops the entry).
+_PREPARED: dict[int, tuple[weakref.ref[Problem], _Prepared]] = {}
+
+
+def _prepared(problem: Problem) -> _Prepared:
+    """The :class:`_Prepared` data of ``problem``, made on first use."""
+    key = id(problem)
+    entry = _PREPARED.get(key)
+    if entry is not None and entry[0]() is problem:
+        return entry[1]
+    out = _Prepared(problem)
+    _PREPARED[key] = (weakref.ref(problem, lambda _ref, key=key: _PREPARED.pop(key, None)), out)
+    return out
 
 
 class _BatchParams(Mapping[str, np.ndarray]):
     """Every parameter as an array (B,): given ones as passed, nominal ones made on access.
 
     List-valued data (polylines of the FE wing) are returned as stored, without a batch axis.
+    The nominal scalars of a batch are rows of one (n_scalar, B) array, made on first access.
     """
 
-    def __init__(self, arrays: dict[str, np.ndarray], nominal: dict[str, Any], batch: int
-                 ) -> None:
+    def __init__(self, arrays: dict[str, np.ndarray], prepared: _Prepared, batch: int,
+                 keys: tuple[str, ...]) -> None:
         self._arrays = arrays
-        self._nominal = nominal
+        self._prepared = prepared
         self._batch = batch
-        self._made: dict[str, np.ndarray] = {}
-        self._keys = (*arrays, *nominal)
+        self._block: np.ndarray | None = None
+        self._keys = keys
 
     def __getitem__(self, key: str) -> np.ndarray:
         if key in self._arrays:
             return self._arrays[key]
-        if key in self._made:
-            return self._made[key]
-        value = self._nominal[key]  # KeyError for an unknown key, as a dict
-        arr = value if isinstance(value, np.ndarray) else np.full(self._batch, float(value))
-        self._made[key] = arr
-        return arr
+        prep = self._prepared
+        row = prep.rows.get(key)
+        if row is None:
+            return prep.data[key]  # KeyError for an unknown key, as a dict
+        if self._block is None:
+            self._block = np.empty((prep.values.size, self._batch))
+            self._block[...] = prep.values[:, None]
+        return self._block[row]
 
     def __iter__(self) -> Any:
         return iter(self._keys)
@@ -232,35 +310,36 @@ class _BatchParams(Mapping[str, np.ndarray]):
         return len(self._keys)
 
     def __contains__(self, key: object) -> bool:
-        return key in self._arrays or key in self._nominal
+        return key in self._arrays or key in self._prepared.rows or key in self._prepared.data
 
     def chunk(self, sl: slice, size: int) -> _BatchParams:
         """Return the samples ``sl`` (``size`` of them)."""
-        return _BatchParams({k: v[sl] for k, v in self._arrays.items()}, self._nominal, size)
+        return _BatchParams({k: v[sl] for k, v in self._arrays.items()}, self._prepared, size,
+                            self._keys)
 
 
 # -- constraints and units ----------------------------------------------------------------------
 
 
-def _constraints(values: Mapping[str, np.ndarray], params: Mapping[str, np.ndarray]
+def _constraints(values: Mapping[str, np.ndarray], params: _BatchParams
                  ) -> dict[str, np.ndarray]:
+    limits = params._prepared.limits
+    given = params._arrays
+    if given:  # the limits passed as parameters come first, in the order of the parameters
+        first = [lim for k in given for lim in limits if lim[1] == k]
+        limits = (*first, *(lim for lim in limits if lim[1] not in given))
     out: dict[str, np.ndarray] = {}
-    for key in params:
-        if not key.startswith("limits."):
-            continue
-        name = key.removeprefix("limits.")
+    for name, key, form, i in limits:
         bound = np.asarray(params[key], float)
-        m = _FREQ_LIMIT.match(name)
-        if m:
+        if form in ("lower", "upper"):
             if "frequencies" not in values:
                 continue
-            i = int(m.group(1)) - 1
             freq = values["frequencies"]
             if i >= freq.shape[1]:
                 continue
             w = freq[:, i]
-            out[name] = bound / w - 1.0 if m.group(2) == "lower" else w / bound - 1.0
-        elif name == "flutter_mach_lower":
+            out[name] = bound / w - 1.0 if form == "lower" else w / bound - 1.0
+        elif form == "flutter":
             if "flutter_mach" in values:
                 out[name] = bound / values["flutter_mach"] - 1.0
         elif name in values:
@@ -270,8 +349,12 @@ def _constraints(values: Mapping[str, np.ndarray], params: Mapping[str, np.ndarr
 
 def _display_units(problem: Problem, units: Mapping[str, str]) -> dict[str, str]:
     """Return the paper's unit of each response: that of its limit (or the limit it extends)."""
-    limits = {k.removeprefix("limits."): p.unit for k, p in problem.params.items()
-              if k.startswith("limits.") and p.unit}
+    return _prepared(problem).display_units(units)
+
+
+def _limit_display_units(limits: Mapping[str, str], units: Mapping[str, str]
+                         ) -> dict[str, str]:
+    """The display unit of each response of ``units`` from the units of the ``limits``."""
     out = {}
     for name, si in units.items():
         if name in ("frequencies", "flutter_frequency") and "frequency_1_lower" in limits:
@@ -287,6 +370,17 @@ def _display_units(problem: Problem, units: Mapping[str, str]) -> dict[str, str]
 
 
 # -- the kernel ------------------------------------------------------------------------------------
+
+_ANALYSES_LOADED = False
+
+
+def _load_analyses() -> None:
+    """:func:`load_builtin` on the first call (the imports do not change afterwards)."""
+    global _ANALYSES_LOADED
+    if not _ANALYSES_LOADED:
+        load_builtin()
+        _ANALYSES_LOADED = True
+
 
 
 def analyze(problem: Problem, x: Any = None, params: Mapping[str, Any] | None = None, *,
@@ -328,11 +422,12 @@ def analyze(problem: Problem, x: Any = None, params: Mapping[str, Any] | None = 
     if not isinstance(problem, Problem):
         raise TypeError(f"analyze expects a loaded Problem, found {type(problem).__name__}; "
                         f"use fuzzywing.load_problem(...) first")
-    load_builtin()
+    _load_analyses()
+    prepared = _prepared(problem)  # of the parameters, which options do not change
     if options:
         problem = dataclasses.replace(problem, options={**problem.options, **options})
     xs = _design(problem, x)
-    pvals, batch = _params(problem, params, xs.shape[0])
+    pvals, batch = _params(problem, params, xs.shape[0], prepared)
     if xs.shape[0] not in (1, batch):
         raise DomainError(f"x has {xs.shape[0]} samples but params have {batch}", quantity="x")
     xs = np.broadcast_to(xs, (batch, xs.shape[1]))
@@ -359,6 +454,6 @@ def analyze(problem: Problem, x: Any = None, params: Mapping[str, Any] | None = 
     for n in names:
         units.update(ANALYSES[n].responses)
     units = {k: units.get(k, "dimensionless") for k in values}
-    display = _display_units(problem, units)
+    display = prepared.display_units(units)
     return Response(problem.name, problem.design.names, np.array(xs), values, units, display,
                     _constraints(values, pvals), problem.design.units)

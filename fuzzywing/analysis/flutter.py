@@ -28,6 +28,7 @@ flutter frequency and the eigenvector the participating (coalescing) modes;
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
@@ -281,17 +282,61 @@ def _hurwitz_last(coeffs: np.ndarray) -> np.ndarray:
     return np.linalg.det(padded[:, _hurwitz_index(n1 - 1)])
 
 
+@lru_cache(maxsize=8)
+def _root_pairs(n: int) -> tuple[np.ndarray, np.ndarray, float]:
+    """Index pairs ``i < j`` of ``n`` roots and the sign ``(-1)^(n(n-1)/2)`` of Orlando's rule."""
+    i, j = np.triu_indices(n, 1)
+    return i, j, (-1.0) ** (n * (n - 1) // 2)
+
+
+def _orlando_margins(lam: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Hurwitz margins of the monic characteristic polynomials with roots ``lam`` (..., N).
+
+    Orlando's formula: the last Hurwitz determinant of a monic polynomial of degree ``N`` is
+    ``Delta_{N-1} = (-1)^(N(N-1)/2) prod_{i<j} (lambda_i + lambda_j)`` (Gantmacher, *Theory
+    of Matrices* II, Ch. XV), and ``p(0) = prod(-lambda_i)``. The same functions as
+    ``_hurwitz_last(_charpoly(a))`` and ``_charpoly(a)[:, -1]`` up to rounding, from one
+    eigenvalue decomposition instead of the polynomial's ``N`` matrix products.
+
+    Returns
+    -------
+    delta, p0 : numpy.ndarray, shape (...)
+        ``Delta_{N-1}`` and ``p(0)`` [in the time scale of the eigenvalues].
+
+    """
+    i, j, sign = _root_pairs(lam.shape[-1])
+    # the roots come in conjugate pairs, so both products are real up to rounding
+    delta = sign * (lam[..., i] + lam[..., j]).prod(axis=-1).real
+    return delta, (-lam).prod(axis=-1).real
+
+
+#: Largest batch whose root finder takes the Hurwitz margins from the eigenvalues by
+#: Orlando's formula (internal method ``"orlando"``) instead of the characteristic polynomial:
+#: one LAPACK call against the ``N`` Python-level steps of Faddeev-LeVerrier, cheaper while
+#: few systems are evaluated together (measured on 8x8 systems: 50 against 95 us for one
+#: system, about equal at four). Decided per search, not per step, so that a sample's result
+#: does not depend on how many others are still iterating.
+ORLANDO_MAX_BATCH = 3
+
+
+def _hurwitz_margins(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``Delta_{N-1}`` and ``p(0) = det(-A) = det K`` (scaled) of state matrices ``a`` (B, N, N)."""
+    c = _charpoly(a)
+    return _hurwitz_last(c), c[:, -1]
+
+
 def _margins(system: AeroelasticSystem, mach: np.ndarray | float, method: str
              ) -> tuple[np.ndarray, np.ndarray]:
     """Flutter and divergence margins (B,): both > 0 while stable (near the start path)."""
     a = system._scaled(system._state_poly, mach)  # type: ignore[attr-defined]
     if method == "hurwitz":
-        c = _charpoly(a)
-        return _hurwitz_last(c), c[:, -1]  # p(0) = det(-A) = det K (scaled)
+        return _hurwitz_margins(a)
+    if method == "orlando":  # the same functions from the eigenvalues
+        return _orlando_margins(np.linalg.eigvals(a))
     div = np.linalg.det(system._scaled(system._stiff_poly, mach))  # type: ignore[attr-defined]
     if method == "eig":
         return -np.linalg.eigvals(a).real.max(axis=1), div
-    raise DomainError(f"unknown flutter method {method!r}; available: eig, hurwitz",
+    raise DomainError(f"unknown flutter method {method!r}; available: eig, hurwitz, orlando",
                       quantity="flutter_method")
 
 
@@ -440,18 +485,22 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
     if grid_points < 2:
         raise DomainError("flutter grid needs at least 2 points", quantity="flutter_grid_points")
     b, n = system.batch, system.n_modes
-    grid = np.linspace(mach_min, mach_max, int(grid_points))
+    grid = _grid(float(mach_min), float(mach_max), int(grid_points))
     if method == "auto":
         method = "hurwitz" if n <= HURWITZ_MAX_MODES else "eig"
     if method not in ("hurwitz", "eig"):
         raise DomainError(f"unknown flutter method {method!r}; available: auto, eig, hurwitz",
                           quantity="flutter_method")
+    if b == 1:
+        return _find_flutter_one(system, grid, method, xtol, maxiter, float(mach_min),
+                                 float(mach_max))
     a0 = system._scaled(system._state_poly, mach_min)  # type: ignore[attr-defined]
     if b <= 8 or n > HURWITZ_MAX_MODES:  # few systems (eigenvalues are cheaper) or many modes
         unstable0 = np.linalg.eigvals(a0).real.max(axis=1) >= 0
     else:
         unstable0 = ~_routh_stable(_charpoly(a0))
     lo, hi, flo, fhi, kind, nfev = _first_crossing(system, grid, method, "both")
+    refine = "orlando" if method == "hurwitz" and b <= ORLANDO_MAX_BATCH else method
     mach = np.full(b, float(mach_max))
     found = kind > NONE
     for k in (FLUTTER, DIVERGENCE):
@@ -462,7 +511,7 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
 
         def func(m: np.ndarray, i: np.ndarray, sub: AeroelasticSystem = sub, k: int = k
                  ) -> np.ndarray:
-            f, d = _margins(sub if i.size == sub.batch else sub.take(i), m, method)
+            f, d = _margins(sub if i.size == sub.batch else sub.take(i), m, refine)
             return f if k == FLUTTER else d
 
         root, nf = _illinois(func, lo[idx], hi[idx], flo[idx], fhi[idx], xtol, maxiter)
@@ -489,6 +538,137 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
         part[idx] = amp
         modes[idx] = np.sort(np.argsort(-amp, axis=1)[:, :2], axis=1) if n > 1 else 0
     return FlutterResult(mach, freq, found, kind, modes, part, unstable0, nfev, float(mach_max))
+
+
+@lru_cache(maxsize=16)
+def _grid(mach_min: float, mach_max: float, points: int) -> np.ndarray:
+    """The bracketing grid (read-only: it is shared between calls)."""
+    grid = np.linspace(mach_min, mach_max, points)
+    grid.flags.writeable = False
+    return grid
+
+
+def _horner(poly: np.ndarray, mach: float | np.ndarray) -> np.ndarray:
+    """``sum_j M^j poly[j]`` of one system's matrix polynomial ``poly`` (T+1, m, m).
+
+    ``mach`` is a float (result (m, m)) or an array (G,) (result (G, m, m)). The operations of
+    :meth:`AeroelasticSystem._scaled` in the same order, so the matrices agree bit for bit
+    with those of the batched search.
+    """
+    m = mach if np.ndim(mach) == 0 else np.asarray(mach)[:, None, None]
+    if poly.shape[0] == 1:
+        return np.broadcast_to(poly[0], np.shape(poly[0] * m)).copy()
+    out = poly[-1] * m
+    for j in range(poly.shape[0] - 2, 0, -1):
+        out += poly[j]
+        out *= m
+    out += poly[0]
+    return out
+
+
+def _ieee_ratio(p: float, q: float) -> float:
+    """``p / q`` of Python floats with the IEEE result (inf or NaN) where ``q`` is zero."""
+    if q != 0.0:
+        return p / q
+    if p == 0.0 or math.isnan(p):
+        return math.nan
+    return math.copysign(math.inf, p) * math.copysign(1.0, q)
+
+
+def _find_flutter_one(system: AeroelasticSystem, grid: np.ndarray, method: str, xtol: float,
+                      maxiter: int, mach_min: float, mach_max: float) -> FlutterResult:
+    """:func:`find_flutter` of a batch of one system, with Python floats for the scalars.
+
+    The steps of the batched search without its bookkeeping: the whole grid in one block
+    (:func:`_first_crossing`), then the Illinois steps (:func:`_illinois`: same updates and
+    stopping tests) on the margins from the eigenvalues (Orlando's formula); the last
+    decomposition, at the root, gives the critical eigenvalue (:func:`_critical_root`).
+    """
+    n = system.n_modes
+    state = system._state_poly[:, 0]  # type: ignore[attr-defined]
+    stiff = system._stiff_poly[:, 0]  # type: ignore[attr-defined]
+
+    def margins(mach: float) -> tuple[float, float, np.ndarray, np.ndarray]:
+        a = _horner(state, mach)
+        lam = np.linalg.eigvals(a)
+        if method == "hurwitz":
+            f, d = _orlando_margins(lam)
+            return float(f), float(d), a, lam
+        return -float(lam.real.max()), float(np.linalg.det(_horner(stiff, mach))), a, lam
+
+    ag = _horner(state, grid)  # (G, 2n, 2n); ag[0] is at mach_min
+    if method == "hurwitz":
+        fl, dv = _hurwitz_margins(ag)
+        lam0 = np.linalg.eigvals(ag[0])
+    else:
+        lam_grid = np.linalg.eigvals(ag)
+        fl, dv = -lam_grid.real.max(axis=1), np.linalg.det(_horner(stiff, grid))
+        lam0 = lam_grid[0]
+    nfev = int(grid.size)
+    unstable0 = bool(lam0.real.max() >= 0)
+    bad = (fl[1:] <= 0) | (dv[1:] <= 0)
+    t = int(np.argmax(bad)) if bad.size else 0
+    kind = NONE
+    mach = mach_max
+    last: tuple[float, np.ndarray, np.ndarray] | None = None
+    if bad.size and bad[t]:
+        pf, cf, pd, cd = float(fl[t]), float(fl[t + 1]), float(dv[t]), float(dv[t + 1])
+        hit_f, hit_d = cf <= 0, cd <= 0
+        # where both flipped in one interval, keep the one that flipped first (linear guess)
+        use_d = hit_d and (not hit_f or _ieee_ratio(pd, pd - cd) < _ieee_ratio(pf, pf - cf))
+        kind = DIVERGENCE if use_d else FLUTTER
+        lo, hi = float(grid[t]), float(grid[t + 1])
+        flo, fhi = (pd, cd) if use_d else (pf, cf)
+        ftol = 1e-3 * xtol * float(np.maximum(abs(flo), abs(fhi)))  # NaN-propagating max
+        x = 0.5 * (lo + hi)
+        side = 0
+        for _ in range(maxiter):
+            xa = hi - _ieee_ratio(fhi * (hi - lo), fhi - flo)
+            if not (math.isfinite(xa) and lo < xa < hi):
+                xa = 0.5 * (lo + hi)
+            step = abs(xa - x)
+            x = xa
+            f, d, a, lam = margins(xa)
+            last = (xa, a, lam)
+            fx = d if use_d else f
+            nfev += 1
+            pos = fx > 0  # root in (x, hi] when f(x) > 0, else in [lo, x]
+            if pos:
+                lo, fl_new, fh_new = xa, fx, fhi
+            else:
+                hi, fl_new, fh_new = xa, flo, fx
+            # Illinois: halve the value kept at an end point that survives twice in a row
+            fhi = 0.5 * fh_new if pos and side == 1 else fh_new
+            flo = 0.5 * fl_new if not pos and side == -1 else fl_new
+            side = 1 if pos else -1
+            if hi - lo <= xtol * hi or step <= xtol * xa or abs(fx) <= ftol:
+                break
+        mach = x
+    found = kind > NONE or unstable0
+    if unstable0:
+        mach = mach_min
+        kind = FLUTTER if kind == NONE else kind
+        last = (mach_min, ag[0], lam0)
+    freq = math.nan
+    modes = np.full((1, 2), -1)
+    part = np.full((1, n), np.nan)
+    if found:
+        if last is None or last[0] != mach:  # no Illinois step ended at the root
+            a = _horner(state, mach)
+            last = (mach, a, np.linalg.eigvals(a))
+        _, a, lam = last
+        lc = complex(lam[int(np.argmax(lam.real))])  # in units of omega_1
+        # a real critical root is divergence (the eigenvalue margin cannot tell them apart)
+        if abs(lc.imag) <= 1e-6:
+            kind = DIVERGENCE
+        w = 0.0 if kind == DIVERGENCE else abs(lc.imag)
+        freq = w * float(system.omega[0, 0])
+        part = np.abs(_null_vector(a[None], np.array([w])))
+        part /= part.max(axis=1, keepdims=True)
+        modes = np.sort(np.argsort(-part, axis=1)[:, :2], axis=1) if n > 1 else \
+            np.zeros((1, 2), int)
+    return FlutterResult(np.array([mach]), np.array([freq]), np.array([found]),
+                         np.array([kind]), modes, part, np.array([unstable0]), nfev, mach_max)
 
 
 def _critical_root(system: AeroelasticSystem, a: np.ndarray, kind: np.ndarray) -> np.ndarray:

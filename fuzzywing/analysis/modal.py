@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable
+from functools import lru_cache
 
 import numpy as np
 
@@ -24,8 +25,14 @@ def constrained_frequency_count(keys: Iterable[str]) -> int:
     return max(found, default=0)
 
 
+@lru_cache(maxsize=32)
+def _frequency_count(keys: tuple[str, ...]) -> int:
+    """:func:`constrained_frequency_count` of a problem's keys, remembered (they repeat)."""
+    return constrained_frequency_count(keys)
+
+
 @register_analysis("modal", responses={"frequencies": "rad/s"})
 def modal_analysis(ctx: AnalysisContext) -> dict[str, np.ndarray]:
     """Natural frequencies ``omega_1 .. omega_p`` (at least two) [rad/s]."""
-    p = max(constrained_frequency_count(ctx.params), 2)
+    p = max(_frequency_count(tuple(ctx.params)), 2)
     return {"frequencies": ctx.modes(p).omega.copy()}

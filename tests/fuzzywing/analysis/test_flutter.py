@@ -385,3 +385,69 @@ def test_beam_flutter_agrees_with_analytic_mode_galerkin_model():
     lam = np.linalg.eigvals(state(ref))
     assert r["flutter_frequency"][0] == pytest.approx(abs(lam[np.argmax(lam.real)].imag),
                                                       rel=1e-3)
+
+
+def test_orlando_margins_equal_the_hurwitz_determinant():
+    from fuzzywing.analysis.flutter import _charpoly, _hurwitz_last, _orlando_margins
+
+    # closed form: roots -1, -2, -3 give p = s^3 + 6 s^2 + 11 s + 6, whose Hurwitz matrix
+    # [[6, 6], [1, 11]] has Delta_2 = 6 * 11 - 6 = 60, and p(0) = 6
+    delta, p0 = _orlando_margins(np.linalg.eigvals(np.diag([-1.0, -2.0, -3.0])[None]))
+    assert delta[0] == pytest.approx(60.0, rel=1e-14) and p0[0] == pytest.approx(6.0, rel=1e-14)
+    rng = np.random.default_rng(3)
+    for size in (2, 3, 4, 7, 8, 12):  # both signs (-1)^(N(N-1)/2) of the formula
+        a = rng.normal(size=(400, size, size)) / np.sqrt(size) - 0.6 * np.eye(size)
+        stable = np.linalg.eigvals(a).real.max(axis=1) < 0
+        assert 0.1 < stable.mean() < 0.9  # stable and unstable matrices
+        delta, p0 = _orlando_margins(np.linalg.eigvals(a))
+        c = _charpoly(a)
+        ref = _hurwitz_last(c)
+        np.testing.assert_allclose(delta, ref, rtol=1e-9, atol=1e-12 * np.abs(ref).max())
+        np.testing.assert_allclose(p0, c[:, -1], rtol=1e-9, atol=1e-12 * np.abs(c[:, -1]).max())
+        # a stable matrix has Delta_{N-1} > 0 and p(0) > 0 (Hurwitz)
+        assert np.all(delta[stable] > 0) and np.all(p0[stable] > 0)
+
+
+def _flutter_cases(beam_system):
+    """Systems of one sample covering the outcomes of a search, with its keyword arguments."""
+    system, _ = beam_system()
+    damped, _ = beam_system(zeta=0.02)
+    six, _ = beam_system(n=6)
+    eight, _ = beam_system(n=8)  # more modes than the Hurwitz route takes: eigenvalue margins
+    diverging = system_of(TypicalSection(d=0.0, k_a=1.0e4, k_h=1.0e9))
+    return [(system, {}), (damped, {}), (six, {}), (eight, {}), (system, {"method": "eig"}),
+            (system, {"mach_max": 5.0}),  # no flutter below the limit
+            (system, {"mach_min": 12.0}),  # already unstable at the start
+            (system, {"grid_points": 3}), (diverging, {"mach_max": 40.0})]
+
+
+def test_single_system_path_equals_batched_paths(beam_system):
+    # a batch of one takes its own scalar path; batches of 2-3 the batched search with the same
+    # (eigenvalue) margins in the root finder, larger batches the characteristic polynomial
+    from fuzzywing.analysis.flutter import ORLANDO_MAX_BATCH
+
+    for system, kw in _flutter_cases(beam_system):
+        one = find_flutter(system, **kw)
+        assert one.mach.shape == (1,) and one.modes.shape == (1, 2)
+        for size, rtol in ((ORLANDO_MAX_BATCH, 1e-13), (12, 1e-8)):
+            many = find_flutter(system.take(np.zeros(size, int)), **kw)
+            for name in ("found", "kind", "modes", "unstable_at_start"):
+                np.testing.assert_array_equal(getattr(many, name),
+                                              np.repeat(getattr(one, name), size, axis=0))
+            np.testing.assert_allclose(many.mach, one.mach[0], rtol=rtol)
+            np.testing.assert_allclose(many.frequency, one.frequency[0], rtol=max(rtol, 1e-7))
+            assert many.mach_limit == one.mach_limit
+            if size <= ORLANDO_MAX_BATCH:  # the same arithmetic: the same steps
+                assert many.nfev == one.nfev
+
+
+def test_single_system_outcomes(beam_system):
+    cases = {i: find_flutter(s, **kw) for i, (s, kw) in enumerate(_flutter_cases(beam_system))}
+    assert cases[0].found[0] and cases[0].kind[0] == FLUTTER and not cases[0].unstable_at_start[0]
+    assert cases[1].mach[0] > cases[0].mach[0]  # damping delays flutter
+    assert not cases[5].found[0] and cases[5].mach[0] == 5.0 and np.isnan(cases[5].frequency[0])
+    assert np.all(cases[5].modes == -1) and np.all(np.isnan(cases[5].participation))
+    assert cases[6].unstable_at_start[0] and cases[6].found[0] and cases[6].mach[0] == 12.0
+    assert cases[6].frequency[0] > 0
+    assert cases[8].kind[0] == DIVERGENCE and cases[8].frequency[0] == 0.0
+    np.testing.assert_allclose(cases[7].mach, cases[0].mach, rtol=1e-8)  # coarse grid, same root
