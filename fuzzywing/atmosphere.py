@@ -52,15 +52,30 @@ def _positive(params: Mapping[str, np.ndarray], key: str) -> np.ndarray:
     return value
 
 
+def _positive_all(params: Mapping[str, np.ndarray], keys: list[str]) -> list[np.ndarray]:
+    """:func:`_positive` of every key, with one test of them all when they pass."""
+    values = [np.asarray(params[k], float) for k in keys]
+    flat = np.concatenate([v.ravel() for v in values])
+    if not np.all(np.isfinite(flat) & (flat > 0)):
+        for k in keys:
+            _positive(params, k)  # raises for the first bad key, naming it
+    return values
+
+
 def air_data(params: Mapping[str, np.ndarray], section: str = "flight") -> AirData:
     """Air data of ``[section]`` (``flight.density``, ``flight.speed_of_sound``, ...)."""
-    rho = _positive(params, f"{section}.density")
-    gamma = _positive(params, f"{section}.ratio_of_specific_heats") \
-        if f"{section}.ratio_of_specific_heats" in params else np.full_like(rho, 1.4)
-    if f"{section}.speed_of_sound" in params:
-        a = _positive(params, f"{section}.speed_of_sound")
-    else:
-        a = np.sqrt(gamma * _positive(params, f"{section}.pressure") / rho)
-    mach = _positive(params, f"{section}.mach")
+    pre = f"{section}."
+    has_gamma = pre + "ratio_of_specific_heats" in params
+    has_a = pre + "speed_of_sound" in params
+    read = [pre + "density"]  # in the order of the checks
+    if has_gamma:
+        read.append(pre + "ratio_of_specific_heats")
+    read.append(pre + ("speed_of_sound" if has_a else "pressure"))
+    read.append(pre + "mach")
+    values = _positive_all(params, read)
+    rho, mach = values[0], values[-1]
+    gamma = values[1] if has_gamma else np.full_like(rho, 1.4)
+    a = values[-2] if has_a else np.sqrt(gamma * values[-2] / rho)
     b = np.broadcast_shapes(rho.shape, a.shape, gamma.shape, mach.shape)
-    return AirData(*(np.broadcast_to(v, b).astype(float) for v in (rho, a, gamma, mach)))
+    return AirData(*((v if v.shape == b else np.broadcast_to(v, b)).astype(float)
+                     for v in (rho, a, gamma, mach)))

@@ -60,6 +60,12 @@ HURWITZ_MAX_MODES = 6
 NONE, FLUTTER, DIVERGENCE = 0, 1, 2
 
 
+def _batch_vector(value: np.ndarray | float, b: int) -> np.ndarray:
+    """``value`` as a new float array (B,), broadcast when it is not one already."""
+    v = np.asarray(value)
+    return (v if v.shape == (b,) else np.broadcast_to(v, (b,))).astype(float)
+
+
 @dataclass(frozen=True)
 class AeroelasticSystem:
     """The modal aeroelastic system of a batch at fixed air data.
@@ -96,9 +102,8 @@ class AeroelasticSystem:
         dp[0][:, idx, idx] = 2.0 * self.damping_ratio[:, None] * self.omega / s[:, None]
         c_k = (2.0 * self.rho * self.a**2 / s**2)[:, None, None]
         c_d = (2.0 * self.rho * self.a / s)[:, None, None]
-        for k in range(terms):
-            kp[k + 1] = c_k * self.piston.stiffness_terms[:, k]
-            dp[k] += c_d * self.piston.damping_terms[:, k]
+        kp[1:] = c_k * self.piston.stiffness_terms.transpose(1, 0, 2, 3)
+        dp[:terms] += c_d * self.piston.damping_terms.transpose(1, 0, 2, 3)
         sp = np.zeros((terms + 1, b, 2 * n, 2 * n))
         sp[0][:, :n, n:] = np.eye(n)
         sp[:, :, n:, :n] = -kp
@@ -124,12 +129,18 @@ class AeroelasticSystem:
         w, wx = model.point_displacement(modal.shapes)
         piston = generalized_matrices(model.surface, w, wx, order, gamma)
         b = model.batch
-        zeta = np.broadcast_to(np.asarray(damping_ratio, float), (b,)).copy()
-        if np.any(~np.isfinite(zeta) | (zeta < 0)):
-            raise DomainError("structural damping ratio must be finite and >= 0",
-                              quantity="structural_damping")
-        return cls(modal.omega, piston, np.broadcast_to(rho, (b,)).astype(float),
-                   np.broadcast_to(a, (b,)).astype(float), zeta)
+        if np.ndim(damping_ratio) == 0:  # the usual float option, checked as a float
+            z = float(damping_ratio)
+            if not (math.isfinite(z) and z >= 0):
+                raise DomainError("structural damping ratio must be finite and >= 0",
+                                  quantity="structural_damping")
+            zeta = np.full(b, z)
+        else:
+            zeta = np.broadcast_to(np.asarray(damping_ratio, float), (b,)).copy()
+            if np.any(~np.isfinite(zeta) | (zeta < 0)):
+                raise DomainError("structural damping ratio must be finite and >= 0",
+                                  quantity="structural_damping")
+        return cls(modal.omega, piston, _batch_vector(rho, b), _batch_vector(a, b), zeta)
 
     @property
     def batch(self) -> int:
@@ -566,6 +577,22 @@ def _horner(poly: np.ndarray, mach: float | np.ndarray) -> np.ndarray:
     return out
 
 
+def _routh_stable_one(coeffs: list[float]) -> bool:
+    """:func:`_routh_stable` of one polynomial, coefficients highest power first."""
+    row0 = coeffs[0::2]
+    row1 = coeffs[1::2]
+    row1 += [0.0] * (len(row0) - len(row1))
+    if not (row0[0] > 0 and (len(coeffs) == 1 or row1[0] > 0)):
+        return False
+    for _ in range(len(coeffs) - 2):
+        factor = row0[0] / row1[0]  # row1[0] > 0 here
+        row0, row1 = row1, [a - factor * b for a, b in zip(row0[1:], row1[1:], strict=True)]
+        row1.append(0.0)
+        if not row1[0] > 0:  # a zero (the singular case) or NaN is not stable
+            return False
+    return True
+
+
 def _ieee_ratio(p: float, q: float) -> float:
     """``p / q`` of Python floats with the IEEE result (inf or NaN) where ``q`` is zero."""
     if q != 0.0:
@@ -597,15 +624,18 @@ def _find_flutter_one(system: AeroelasticSystem, grid: np.ndarray, method: str, 
         return -float(lam.real.max()), float(np.linalg.det(_horner(stiff, mach))), a, lam
 
     ag = _horner(state, grid)  # (G, 2n, 2n); ag[0] is at mach_min
+    lam0: np.ndarray | None = None
     if method == "hurwitz":
-        fl, dv = _hurwitz_margins(ag)
-        lam0 = np.linalg.eigvals(ag[0])
+        c = _charpoly(ag)
+        fl, dv = _hurwitz_last(c), c[:, -1]
+        # stability at the start from the polynomial at hand (Routh, as the large batches)
+        unstable0 = not _routh_stable_one(c[0].tolist())
     else:
         lam_grid = np.linalg.eigvals(ag)
         fl, dv = -lam_grid.real.max(axis=1), np.linalg.det(_horner(stiff, grid))
         lam0 = lam_grid[0]
+        unstable0 = bool(lam0.real.max() >= 0)
     nfev = int(grid.size)
-    unstable0 = bool(lam0.real.max() >= 0)
     bad = (fl[1:] <= 0) | (dv[1:] <= 0)
     t = int(np.argmax(bad)) if bad.size else 0
     kind = NONE
@@ -648,7 +678,7 @@ def _find_flutter_one(system: AeroelasticSystem, grid: np.ndarray, method: str, 
     if unstable0:
         mach = mach_min
         kind = FLUTTER if kind == NONE else kind
-        last = (mach_min, ag[0], lam0)
+        last = (mach_min, ag[0], np.linalg.eigvals(ag[0]) if lam0 is None else lam0)
     freq = math.nan
     modes = np.full((1, 2), -1)
     part = np.full((1, n), np.nan)
@@ -711,6 +741,14 @@ def _critical_root(system: AeroelasticSystem, a: np.ndarray, kind: np.ndarray) -
     return out
 
 
+@lru_cache(maxsize=8)
+def _generic_rhs(n: int) -> np.ndarray:
+    """The right-hand side (1, n, 1) of the inverse iteration of :func:`_null_vector`."""
+    rhs = np.linspace(1.0, 2.0, n)[None, :, None]
+    rhs.flags.writeable = False
+    return rhs
+
+
 def _null_vector(a: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """Modal amplitudes ``q`` (B, n) of the motion ``q e^(i w t)`` at the crossing.
 
@@ -718,13 +756,11 @@ def _null_vector(a: np.ndarray, omega: np.ndarray) -> np.ndarray:
     on ``Z = K - w^2 I + i w D``, singular at the crossing: one solve with a generic right-hand
     side returns the null vector, magnified.
     """
-    b, n2, _ = a.shape
-    n = n2 // 2
+    n = a.shape[1] // 2
     z = -a[:, n:, :n] - 1j * omega[:, None, None] * a[:, n:, n:]
     z[:, np.arange(n), np.arange(n)] -= (omega**2)[:, None]
-    rhs = np.broadcast_to(np.linspace(1.0, 2.0, n)[None, :, None], (b, n, 1))
     try:
-        return np.linalg.solve(z, rhs)[:, :, 0]
+        return np.linalg.solve(z, _generic_rhs(n))[:, :, 0]
     except np.linalg.LinAlgError:  # exactly singular: the smallest right singular vector
         return np.linalg.svd(z)[2][:, -1, :].conj()
 

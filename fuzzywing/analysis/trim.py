@@ -38,6 +38,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+import scipy.linalg.lapack
 
 from fuzzywing.aero.piston import steady_force_coefficients
 from fuzzywing.analysis.registry import AnalysisContext, register_analysis
@@ -226,7 +227,7 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
     rhs = [model.point_loads(f_alpha)]
     if inertia_accel is not None:
         rhs.append(model.inertia_loads(inertia_accel)[:, :, None])
-    load = np.concatenate(rhs, axis=2)  # (B, n_dof, 1 or 2)
+    load = rhs[0] if len(rhs) == 1 else np.concatenate(rhs, axis=2)  # (B, n_dof, 1 or 2)
     n = model.n_dof
     solver = getattr(model, "solve_with_aero", None)
     fallback = method == "auto"
@@ -245,7 +246,7 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
         u, sign = solver(coef2, load, return_sign=True)
         status[~(sign > 0)] = DIVERGED
     elif method == "direct":
-        u, sign = _dense_solve(model, aero, load, np.arange(b))
+        u, sign = _dense_solve(model, coef2, aero, load, np.arange(b))
         status[~(sign > 0)] = DIVERGED
     else:
         u, done, nit = _iterate(model, aero, load, rtol, maxiter)
@@ -254,7 +255,7 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
             # a slow or oscillating iteration (spectral radius of K^-1 A_s near one, possibly a
             # complex pair) or a state beyond divergence: the exact solve tells which
             idx = np.flatnonzero(~done)
-            u_idx, sign = _dense_solve(model, aero, load, idx)
+            u_idx, sign = _dense_solve(model, coef2, aero, load, idx)
             u = u.copy()
             u[idx] = u_idx
             status[idx] = np.where(sign > 0, TRIMMED, DIVERGED)
@@ -272,8 +273,9 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
     status[(status == TRIMMED) & ~(lift_alpha > 0)] = NO_TRIM
     state = alpha[:, None] * u[:, :, 0] + (u[:, :, 1] if u.shape[2] > 1 else 0.0)
     bad = status != TRIMMED
-    alpha = np.where(bad, np.nan, alpha)
-    state = np.where(bad[:, None], np.nan, state)
+    if bad.any():
+        alpha[bad] = np.nan
+        state[bad] = np.nan
     tip = np.einsum("bd,bd->b", model.tip_vector, state)
     stress = model.stress(state[:, :, None])[:, 0]
     return TrimResult(alpha, state, tip, stress, np.where(bad, np.nan, lift), fraction, nit,
@@ -313,31 +315,57 @@ def _iterate(model: StructuralModel, aero: Any, load: np.ndarray, rtol: float, m
     return u, done, nit
 
 
-def _dense_solve(model: StructuralModel, aero: Any, load: np.ndarray, idx: np.ndarray
-                 ) -> tuple[np.ndarray, np.ndarray]:
+def _dense_solve(model: StructuralModel, coef: np.ndarray, aero: Any, load: np.ndarray,
+                 idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Solve ``(K + A_s) u = F`` densely for the samples ``idx``; states and det signs.
 
-    ``A_s`` is assembled from ``n_dof`` unit states through the point maps, in column blocks
-    that keep the work arrays (``B x P x block``) near :data:`DENSE_BLOCK_BYTES`; the maps act on
-    the whole batch, the solve only on ``idx``.
+    ``A_s`` comes from :meth:`StructuralModel.steady_aero_stiffness` of the steady force
+    coefficients ``coef`` (B, P) when every sample is solved and its work arrays
+    (``B x P x n_dof`` for the default through the point maps) stay near
+    :data:`DENSE_BLOCK_BYTES`; otherwise from the point maps in column blocks of that size,
+    the maps acting on the whole batch, the solve only on ``idx``.
     """
     b, n = model.batch, model.n_dof
     every = idx.size == b
     kmat = model.stiffness_matrix()
     block = max(1, min(n, DENSE_BLOCK_BYTES // (8 * b * max(model.surface.n_points, n))))
-    eye = np.eye(n)
     if every and block >= n:
-        wx_unit = model.point_slope(np.broadcast_to(eye, (b, n, n)))
-        kmat = kmat - model.point_loads(aero(wx_unit))
+        kmat = kmat + model.steady_aero_stiffness(coef)
         load_idx = load
     else:
+        eye = np.eye(n)
         kmat, load_idx = kmat[idx], load[idx]  # copies (fancy indexing)
         for j in range(0, n, block):
             cols = np.broadcast_to(eye[:, j:j + block], (b, n, min(block, n - j)))
             kmat[:, :, j:j + block] -= model.point_loads(aero(model.point_slope(cols)))[idx]
-    sign, _ = np.linalg.slogdet(kmat)
-    u = np.linalg.solve(kmat, load_idx)
-    return u, sign
+    return _solve_with_sign(kmat, load_idx)
+
+
+def _solve_with_sign(kmat: np.ndarray, load: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Solve ``kmat u = load`` ((B, n, n), (B, n, k)); return ``u`` and the signs of the dets.
+
+    One sample: one LU factorization (LAPACK ``getrf``, ``getrs``) gives both; the sign of
+    ``det`` is that of the product of ``U``'s diagonal, flipped by each row interchange.
+    Measured at ``n = 60``: 50 us against 105 us for ``numpy.linalg.slogdet`` and ``solve``,
+    which factorize twice and check their input. More samples: numpy's stacked routines,
+    whose loop over the samples runs in C.
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        If a matrix is exactly singular (as ``numpy.linalg.solve``).
+
+    """
+    if kmat.shape[0] != 1:
+        sign, _ = np.linalg.slogdet(kmat)
+        return np.linalg.solve(kmat, load), sign
+    lu, piv, info = scipy.linalg.lapack.dgetrf(kmat[0])
+    if info > 0:
+        raise np.linalg.LinAlgError("Singular matrix")
+    swaps = np.count_nonzero(piv != np.arange(piv.size))
+    sign = np.prod(np.sign(np.diagonal(lu))) * (-1.0 if swaps % 2 else 1.0)
+    u, _ = scipy.linalg.lapack.dgetrs(lu, piv, load[0])
+    return u[None], np.array([sign])
 
 
 @register_analysis("trim", responses={"root_aoa": "rad", "tip_deflection": "m",

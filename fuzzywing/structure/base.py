@@ -22,6 +22,9 @@ Changes to this contract are additive only; each is noted here with its date.
 
 * 2026-12-14: :meth:`StructuralModel.point_slope` (optional override; the default takes the
   slope from :meth:`StructuralModel.point_displacement`), used by the steady trim iteration.
+* 2026-12-14: :meth:`StructuralModel.steady_aero_stiffness` (optional override; the default
+  maps the ``n_dof`` unit states through :meth:`StructuralModel.point_slope` and
+  :meth:`StructuralModel.point_loads`), used by the dense trim solve.
 """
 
 from __future__ import annotations
@@ -183,6 +186,18 @@ class StructuralModel(abc.ABC):
     def point_slope(self, u: np.ndarray) -> np.ndarray:
         """Slope ``dw/dx`` (B, P, k) [-] at the surface points; override when cheaper."""
         return self.point_displacement(u)[1]
+
+    def steady_aero_stiffness(self, coef: np.ndarray) -> np.ndarray:
+        """Steady aerodynamic stiffness ``A_s`` (B, n_dof, n_dof) of point forces ``coef * dw/dx``.
+
+        ``coef`` (B, P) [N] are the steady point forces per unit slope (piston theory,
+        :func:`fuzzywing.aero.piston.steady_force_coefficients`); ``A_s u`` is minus the
+        generalized load of the forces ``coef * point_slope(u)``, so the steady aeroelastic
+        equilibrium is ``(K + A_s) u = F``. The default maps the ``n_dof`` unit states
+        (work arrays of ``B x P x n_dof``); override where the maps have a closed form.
+        """
+        eye = np.broadcast_to(np.eye(self.n_dof), (self.batch, self.n_dof, self.n_dof))
+        return -self.point_loads(coef[:, :, None] * self.point_slope(eye))
 
     @abc.abstractmethod
     def point_loads(self, f: np.ndarray) -> np.ndarray:

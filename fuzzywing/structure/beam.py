@@ -58,6 +58,19 @@ def _check(name: str, value: np.ndarray) -> np.ndarray:
     return value
 
 
+def _check_all(values: Mapping[str, Any]) -> list[np.ndarray]:
+    """:func:`_check` of every value by name, with one test of them all when they pass."""
+    arrays = [np.asarray(v, dtype=float) for v in values.values()]
+    arrays = [a if a.ndim else a.reshape(1) for a in arrays]  # np.atleast_1d
+    flat = np.concatenate([a.ravel() for a in arrays])
+    ok = flat > 0  # NaN compares false
+    ok &= flat < np.inf
+    if not ok.all():
+        for name, a in zip(values, arrays, strict=True):
+            _check(name, a)  # raises for the first bad value, naming it
+    return arrays
+
+
 @lru_cache(maxsize=16)
 def _unit_beam(n_el: int, n_gauss: int) -> dict[str, np.ndarray]:
     """Matrices, eigen-solutions and interpolations of the unit cantilever (span 1)."""
@@ -102,7 +115,43 @@ def _unit_beam(n_el: int, n_gauss: int) -> dict[str, np.ndarray]:
             "pt_x": np.tile(CHORD_POINTS, eta.size), "pt_eta": np.repeat(eta, CHORD_POINTS.size),
             "pt_area": np.outer(weight, CHORD_WEIGHTS).ravel(),
             "pt_sign": np.tile(CHORD_SIGN, eta.size),
-            "line_load": line_load}
+            "line_load": line_load, "curvature": _curvature_rows(n_el),
+            "twist_rate": _twist_rate_rows(n_el)}
+
+
+def _curvature_rows(n_el: int) -> np.ndarray:
+    """Rows (2 n_el, 2 n_el) giving ``w''`` of the unit beam at the element ends from its DOFs.
+
+    The second derivative of the cubic Hermite interpolant on an element of length ``h`` with
+    end values ``w0, s0, w1, s1``: ``(-6 w0 - 4h s0 + 6 w1 - 2h s1) / h^2`` at its start and
+    ``(6 w0 + 2h s0 - 6 w1 + 4h s1) / h^2`` at its end (the root node is clamped). Rows
+    ``0 .. n_el-1`` are the element starts, then the ends.
+    """
+    h = 1.0 / n_el
+    start = np.array([-6.0, -4.0 * h, 6.0, -2.0 * h]) / h**2
+    end = np.array([6.0, 2.0 * h, -6.0, 4.0 * h]) / h**2
+    full = np.zeros((2 * n_el, 2 * n_el + 2))  # with the root node's two DOFs first
+    for e in range(n_el):
+        full[e, 2 * e:2 * e + 4] = start
+        full[n_el + e, 2 * e:2 * e + 4] = end
+    return full[:, 2:]
+
+
+def _twist_rate_rows(n_el: int) -> np.ndarray:
+    """Rows (2 n_el, n_el) giving ``theta'`` of the unit beam on each element, twice over.
+
+    Linear torsion elements: ``(theta_(e+1) - theta_e) / h`` (root clamped), repeated so that
+    row ``i`` belongs to the same element end as row ``i`` of :func:`_curvature_rows`.
+    """
+    h = 1.0 / n_el
+    rate = (np.eye(n_el) - np.eye(n_el, k=-1)) / h
+    return np.vstack([rate, rate])
+
+
+#: Most load cases for which :meth:`BeamWing.stress` takes the unit beam's rows (one small
+#: matrix product per sample); longer histories are differenced elementwise, since a large
+#: product starts threaded BLAS (measured: 5x slower for one sample of 2000 time steps).
+_ROW_CASES = 16
 
 
 def _apply(matrix: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -140,6 +189,15 @@ def _interp(eta: np.ndarray, n_el: int) -> tuple[np.ndarray, np.ndarray]:
     return nw[..., 2:], nt[..., 1:]
 
 
+@lru_cache(maxsize=16)
+def _mode_names(n_bending: int, n_torsion: int) -> np.ndarray:
+    """Names of the candidate modes of :meth:`BeamWing.modes`: bending first, then torsion."""
+    names = np.array([f"bending {i + 1}" for i in range(n_bending)] +
+                     [f"torsion {i + 1}" for i in range(n_torsion)])
+    names.flags.writeable = False
+    return names
+
+
 class BeamWing(StructuralModel):
     """Uniform clamped beam wing of double-wedge section, batched over samples.
 
@@ -171,7 +229,7 @@ class BeamWing(StructuralModel):
                   "material.youngs_modulus": youngs_modulus,
                   "material.shear_modulus": shear_modulus, "material.density": density,
                   "geometry.solidity": solidity}
-        checked = [_check(k, v) for k, v in arrays.items()]
+        checked = _check_all(arrays)
         b = np.broadcast_shapes(*(v.shape for v in checked))
         if len(b) != 1:
             raise DomainError(f"beam inputs must be scalars or arrays (B,), found shape {b}",
@@ -258,10 +316,11 @@ class BeamWing(StructuralModel):
             np.sqrt(self.polar_mass_per_length * span)[:, None, None]
         omega = np.concatenate([wb, wt], axis=1)
         order = np.argsort(omega, axis=1, kind="stable")[:, :n]
-        names = np.array([f"bending {i + 1}" for i in range(kb)] +
-                         [f"torsion {i + 1}" for i in range(kt)])
-        kinds = names[order]
-        labels = tuple(str(v) for v in kinds[0]) if np.all(kinds == kinds[0]) else ()
+        kinds = _mode_names(kb, kt)[order]
+        same = self.batch == 1 or bool(np.all(kinds == kinds[0]))
+        labels = tuple(str(v) for v in kinds[0]) if same else ()
+        if self.batch == 1:  # one order: plain indexing
+            return ModalResult(omega[:, order[0]], cand[:, :, order[0]], labels, kinds)
         return ModalResult(np.take_along_axis(omega, order, axis=1),
                            np.take_along_axis(cand, order[:, None, :], axis=2), labels, kinds)
 
@@ -289,15 +348,32 @@ class BeamWing(StructuralModel):
         bsz, s, k = h.shape
         arm = (self.chord[:, None] * (0.5 - CHORD_POINTS)[None, :])  # x_ea - x, (B, 4)
         w = h[:, :, None, :] + arm[:, None, :, None] * theta[:, :, None, :]
-        wx = np.broadcast_to(-theta[:, :, None, :], w.shape)
         q = CHORD_POINTS.size
-        return w.reshape(bsz, s * q, k), wx.reshape(bsz, s * q, k)
+        return w.reshape(bsz, s * q, k), np.repeat(-theta, q, axis=1)
 
     def point_slope(self, u: np.ndarray) -> np.ndarray:
         """``dw/dx = -theta`` at the points, (B, P, k), without the displacement."""
         theta = _apply(self._ref["nt"], u[:, self._nb:])
         q = CHORD_POINTS.size
         return np.repeat(-theta, q, axis=1)
+
+    def steady_aero_stiffness(self, coef: np.ndarray) -> np.ndarray:
+        """Steady aerodynamic stiffness ``A_s`` (B, n_dof, n_dof) of point forces ``coef * dw/dx``.
+
+        The slope is ``-theta`` at every point of a station, so only the torsion columns are
+        non-zero: with ``l_s`` and ``m_s`` the station sums of ``coef`` and of ``coef`` times
+        the arm ``x_ea - x``, ``A_s = [[0, D N_w^T diag(l) N_t], [0, N_t^T diag(m) N_t]]``
+        (the maps of :meth:`point_slope` and :meth:`point_loads` in closed form).
+        """
+        ref, nb = self._ref, self._nb
+        c4 = coef.reshape(self.batch, -1, CHORD_POINTS.size)  # (B, S, 4), station-major
+        arm = self.chord[:, None] * (0.5 - CHORD_POINTS)[None, :]  # x_ea - x, (B, 4)
+        lift = c4.sum(axis=2)
+        moment = np.einsum("bsq,bq->bs", c4, arm)
+        out = np.zeros((self.batch, self.n_dof, self.n_dof))
+        out[:, :nb, nb:] = self._d[:, :, None] * _apply(ref["nw_t"], lift[:, :, None] * ref["nt"])
+        out[:, nb:, nb:] = _apply(ref["nt_t"], moment[:, :, None] * ref["nt"])
+        return out
 
     def point_loads(self, f: np.ndarray) -> np.ndarray:
         """Transpose of the ``w`` map: point forces (B, P, k) -> DOF loads (B, n_dof, k)."""
@@ -320,26 +396,38 @@ class BeamWing(StructuralModel):
 
         Bending stress ``E w'' z_max`` at the ridge (top or bottom of the section, whichever is
         in tension or compression) combined with Bredt's torsional shear stress
-        ``G J theta' / (2 A_e t)`` at the same point.
+        ``G J theta' / (2 A_e t)`` at the same point; ``w''`` of the cubic Hermite interpolant,
+        ``theta'`` of the linear elements.
         """
-        nb, n_el, span = self._nb, self.n_elements, self.semispan
+        nb, span = self._nb, self.semispan
+        if u.shape[2] <= _ROW_CASES:
+            # few load cases: the unit beam's rows (two small products, few array operations)
+            curv = _apply(self._ref["curvature"], u[:, :nb] * self._d[:, :, None])
+            rate = _apply(self._ref["twist_rate"], u[:, nb:])
+        else:  # long histories: elementwise, no large matrix product (threaded BLAS)
+            curv, rate = self._end_derivatives(u)
+        sigma = (self.youngs_modulus * self.section.extreme_fibre / span**2)[:, None, None] * curv
+        tau_per_rate = self.torsion_stiffness * self.section.shear_stress_per_torque() / span
+        tau = tau_per_rate[:, None, None] * rate
+        principal = 0.5 * np.abs(sigma) + np.sqrt(0.25 * sigma**2 + tau**2)
+        return principal.max(axis=1)
+
+    def _end_derivatives(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``w''`` and ``theta'`` of the unit beam at the element ends, (B, 2 n_el, k) each.
+
+        The rows of :func:`_curvature_rows` and :func:`_twist_rate_rows` written out.
+        """
+        nb, n_el = self._nb, self.n_elements
         h = 1.0 / n_el
         full = np.concatenate([np.zeros((u.shape[0], 2, u.shape[2])),
                                u[:, :nb] * self._d[:, :, None]], axis=1)  # with the root node
         w0, s0 = full[:, 0:-2:2], full[:, 1:-1:2]
         w1, s1 = full[:, 2::2], full[:, 3::2]
-        # second derivatives of the Hermite interpolant at xi = 0 and xi = 1 (unit beam)
         k0 = (-6 * w0 - 4 * h * s0 + 6 * w1 - 2 * h * s1) / h**2
         k1 = (6 * w0 + 2 * h * s0 - 6 * w1 + 4 * h * s1) / h**2
-        curv = np.concatenate([k0, k1], axis=1) / (span**2)[:, None, None]
         th = np.concatenate([np.zeros((u.shape[0], 1, u.shape[2])), u[:, nb:]], axis=1)
-        rate = np.diff(th, axis=1) / (h * span)[:, None, None]
-        rate = np.concatenate([rate, rate], axis=1)
-        sigma = (self.youngs_modulus * self.section.extreme_fibre)[:, None, None] * curv
-        tau_per_rate = self.torsion_stiffness * self.section.shear_stress_per_torque()
-        tau = tau_per_rate[:, None, None] * rate
-        principal = 0.5 * np.abs(sigma) + np.sqrt(0.25 * sigma**2 + tau**2)
-        return principal.max(axis=1)
+        rate = np.diff(th, axis=1) / h
+        return np.concatenate([k0, k1], axis=1), np.concatenate([rate, rate], axis=1)
 
     def station_vector(self, y: np.ndarray | float) -> np.ndarray:
         """Selector of the vertical displacement of the elastic axis at station ``y`` [m]."""

@@ -130,3 +130,36 @@ def test_large_batch_paths_equal_single_analyses(problem):
         for name in ("flutter_mach", "flutter_frequency", "root_aoa", "stress_steady"):
             assert r[name][i] == pytest.approx(one[name][0], rel=1e-7), name
         np.testing.assert_array_equal(r["flutter_modes"][i], one["flutter_modes"][0])
+
+
+def test_problem_data_read_once_still_follow_each_call(problem):
+    # the keys, nominal values, limits and units of a problem are read once per problem; what
+    # a call passes still decides: a limit given as a parameter sets its constraint and comes
+    # first (the order of the parameters: given ones, then the problem's)
+    base = fw.analyze(problem, analyses=CORE)
+    limits = [k.removeprefix("limits.") for k in problem.params if k.startswith("limits.")]
+    assert list(base.constraints) == [k for k in limits if k in base.constraints]
+    tip = base["tip_deflection"][0]
+    r = fw.analyze(problem, params={"flight.density": problem.value("flight.density"),
+                                    "limits.tip_deflection": 2 * tip}, analyses=CORE)
+    assert r.constraints["tip_deflection"][0] == pytest.approx(-0.5)
+    assert list(r.constraints) == ["tip_deflection"] + [k for k in base.constraints
+                                                        if k != "tip_deflection"]
+    assert r.display_units == base.display_units
+    r.display_units["tip_deflection"] = "m"  # a caller's edit stays in its own response
+    assert fw.analyze(problem, analyses=CORE).display_units["tip_deflection"] == "ft"
+
+
+def test_nominal_parameter_arrays_are_made_per_call(problem):
+    from fuzzywing.kernel import _params
+
+    first, _ = _params(problem, None, 2)
+    rho = first["flight.density"]
+    assert rho.shape == (2,) and np.all(rho == problem.value("flight.density"))
+    rho[:] = -1.0  # an analysis writing into its input does not reach the next call
+    second, _ = _params(problem, None, 2)
+    assert np.all(second["flight.density"] == problem.value("flight.density"))
+    assert set(second) == set(problem.params) and len(second) == len(problem.params)
+    again = fw.load_problem("example1")  # another Problem object: its own data
+    assert fw.analyze(again, analyses=CORE)["flutter_mach"][0] == \
+        fw.analyze(problem, analyses=CORE)["flutter_mach"][0]

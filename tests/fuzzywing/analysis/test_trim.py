@@ -210,3 +210,42 @@ def test_trim_analysis_warns_about_samples_it_cannot_trim():
                        analyses=("trim",))
     assert r["trim_converged"].tolist() == [True, False]
     assert np.isfinite(r["root_aoa"][0]) and np.isnan(r["root_aoa"][1])
+
+
+def test_one_sample_lu_solve_and_sign_equal_numpy():
+    # one sample: one LU for the solution and the sign of det; more: numpy's stacked routines
+    from fuzzywing.analysis.trim import _solve_with_sign
+
+    rng = np.random.default_rng(12)
+    for shift in (8.0, -8.0, 0.0):  # positive, negative and either sign of det
+        k = rng.normal(size=(3, 30, 30)) + shift * np.eye(30)
+        f = rng.normal(size=(3, 30, 2))
+        sign, _ = np.linalg.slogdet(k)
+        for i in range(3):
+            u, s = _solve_with_sign(k[i:i + 1], f[i:i + 1])
+            assert u.shape == (1, 30, 2) and s.shape == (1,) and s[0] == sign[i]
+            np.testing.assert_allclose(k[i] @ u[0], f[i], atol=1e-10)
+        u, s = _solve_with_sign(k, f)
+        np.testing.assert_array_equal(s, sign)
+        np.testing.assert_allclose(np.matmul(k, u), f, atol=1e-10)
+    with pytest.raises(np.linalg.LinAlgError):
+        _solve_with_sign(np.zeros((1, 3, 3)), np.ones((1, 3, 1)))
+
+
+def test_direct_trim_of_one_sample_equals_the_batched_solve(setup):
+    # a batch of one goes through the one-sample LU, a batch of two through numpy's routines
+    problem, params, _, _ = setup
+    x = np.array([problem.design.x0, problem.design.x0 * [0.9, 1.1]])
+    p2 = {k: np.full(2, v[0]) for k, v in params.items()}
+    model = build_model(problem, x, p2)
+    air = air_data(p2)
+    mach = np.array([2.0, 25.0])  # below and beyond divergence
+    both = trim(model, np.full(2, 1e5), air.density, air.speed_of_sound, mach, method="direct")
+    assert list(both.status) == [0, 1]
+    for i in range(2):
+        pi = {k: v[i:i + 1] for k, v in p2.items()}
+        one = trim(build_model(problem, x[i:i + 1], pi), np.array([1e5]), air.density[i:i + 1],
+                   air.speed_of_sound[i:i + 1], mach[i:i + 1], method="direct")
+        assert one.status[0] == both.status[i]
+        np.testing.assert_allclose(one.u[0], both.u[i], rtol=1e-10, atol=1e-14)
+        np.testing.assert_allclose(one.stress[0], both.stress[i], rtol=1e-10)

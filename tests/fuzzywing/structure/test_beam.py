@@ -225,3 +225,46 @@ def test_point_slope_override_matches_point_displacement(problem):
     m2 = BeamWing(np.full(2, m.chord[0]), m.thickness[0], m.semispan[0], m.youngs_modulus[0],
                   m.shear_modulus[0], m.density[0], m.solidity[0])
     np.testing.assert_array_equal(m2.point_slope(u), m2.point_displacement(u)[1])
+
+
+def _varied_beams(problem, b=3):
+    """Beams of ``b`` different chords, thicknesses and spans (a batch with distinct samples)."""
+    p = nominal(problem, b)
+    scale = np.linspace(0.8, 1.2, b)
+    return BeamWing(18.75 * FT * scale, 1.6 * FT * scale[::-1], p["geometry.semispan"] * scale,
+                    p["material.youngs_modulus"], p["material.shear_modulus"],
+                    p["material.density"], p["geometry.solidity"])
+
+
+def test_steady_aero_stiffness_closed_form_matches_the_point_maps(problem):
+    from fuzzywing.structure.base import StructuralModel
+
+    m = _varied_beams(problem)
+    coef = np.random.default_rng(6).normal(size=(m.batch, m.surface.n_points))
+    closed = m.steady_aero_stiffness(coef)
+    maps = StructuralModel.steady_aero_stiffness(m, coef)  # the default, through the maps
+    np.testing.assert_allclose(closed, maps, rtol=1e-12, atol=1e-12 * np.abs(maps).max())
+    # the slope is that of the twist only: the bending columns carry no aerodynamic stiffness
+    assert np.all(closed[:, :, :m._nb] == 0.0) and np.abs(closed[:, :, m._nb:]).max() > 0
+    u = np.random.default_rng(7).normal(size=(m.batch, m.n_dof, 1))
+    np.testing.assert_allclose(closed @ u, -m.point_loads(coef[:, :, None] * m.point_slope(u)),
+                               rtol=1e-10, atol=1e-12 * np.abs(closed @ u).max())
+
+
+def test_stress_of_few_and_many_load_cases_agree(problem):
+    # up to _ROW_CASES load cases take the unit beam's rows, longer histories the elementwise
+    # differences: the same stresses
+    from fuzzywing.structure.beam import _ROW_CASES
+
+    m = _varied_beams(problem)
+    u = np.random.default_rng(9).normal(size=(m.batch, m.n_dof, _ROW_CASES + 4))
+    many = m.stress(u)
+    few = np.concatenate([m.stress(u[:, :, :_ROW_CASES]), m.stress(u[:, :, _ROW_CASES:])],
+                         axis=1)
+    np.testing.assert_allclose(few, many, rtol=1e-12)
+    curv, rate = m._end_derivatives(u)
+    np.testing.assert_allclose(np.einsum("ij,bjk->bik", m._ref["curvature"],
+                                         u[:, :m._nb] * m._d[:, :, None]), curv,
+                               rtol=1e-9, atol=1e-9 * np.abs(curv).max())
+    np.testing.assert_allclose(np.einsum("ij,bjk->bik", m._ref["twist_rate"], u[:, m._nb:]),
+                               rate, rtol=1e-12, atol=1e-12 * np.abs(rate).max())
