@@ -191,7 +191,7 @@ def _params(problem: Problem, params: Mapping[str, Any] | None, b: int,
                               quantity=key)
         out[key] = value
     try:
-        bb = np.broadcast_shapes((b,), *(np.shape(v) for v in out.values()))
+        bb = np.broadcast_shapes((b,), *(np.shape(v) for v in out.values())) if out else (b,)
     except ValueError as exc:
         raise DomainError(f"batch sizes of x and params do not agree: {exc}",
                           quantity="params") from exc

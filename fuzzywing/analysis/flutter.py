@@ -24,6 +24,11 @@ bracketing and root-finding functions (``method="hurwitz"``); ``method="eig"`` u
 real part of the eigenvalues instead, as a cross-check. At the root the eigenvalues give the
 flutter frequency and the eigenvector the participating (coalescing) modes;
 :func:`track_modes` follows the branches across ``M`` by eigenvector correlation.
+
+A batch of one system (one design, the optimizers' case) takes the same steps on Python floats
+(:func:`_find_flutter_one`): the root finder's Hurwitz margins then come from the eigenvalues
+by Orlando's formula, one LAPACK call per step instead of the ``2n`` matrix products of the
+characteristic polynomial, and the decomposition of the last step gives the flutter frequency.
 """
 
 from __future__ import annotations
@@ -34,6 +39,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+import scipy.linalg.lapack
 import scipy.optimize
 
 from fuzzywing.aero.piston import PistonMatrices, generalized_matrices
@@ -243,17 +249,20 @@ def _charpoly(a: np.ndarray) -> np.ndarray:
     b, n, _ = a.shape
     coeffs = np.empty((b, n + 1))
     coeffs[:, 0] = 1.0
-    m = a.copy()
-    ck = -a.reshape(b, n * n)[:, ::n + 1].sum(axis=1)  # minus the trace
-    coeffs[:, 1] = ck
-    m.reshape(b, n * n)[:, ::n + 1] += ck[:, None]
+    # two work matrices written in turn, with views of their diagonals made once: each step
+    # is a product, a trace and a diagonal update, without new arrays
+    work = [a.copy(), np.empty_like(a)]
+    diags = [w.reshape(b, n * n)[:, ::n + 1] for w in work]
+    ck = -np.add.reduce(diags[0], axis=1, keepdims=True)  # minus the trace
+    coeffs[:, 1:2] = ck
+    diags[0] += ck
     for k in range(2, n + 1):
-        am = np.matmul(a, m)
-        flat = am.reshape(b, n * n)
-        ck = flat[:, ::n + 1].sum(axis=1) / -k
-        coeffs[:, k] = ck
-        flat[:, ::n + 1] += ck[:, None]
-        m = am
+        m, am = work[k % 2], work[(k + 1) % 2]  # m = M_(k-1); am = A M_(k-1)
+        np.matmul(a, m, out=am)
+        d = diags[(k + 1) % 2]
+        ck = np.add.reduce(d, axis=1, keepdims=True) / -k
+        coeffs[:, k:k + 1] = ck
+        d += ck
     return coeffs
 
 
@@ -577,6 +586,27 @@ def _horner(poly: np.ndarray, mach: float | np.ndarray) -> np.ndarray:
     return out
 
 
+def _eigvals_one(a: np.ndarray) -> np.ndarray:
+    """Eigenvalues (complex) of one real square matrix ``a``.
+
+    LAPACK ``dgeev`` called directly, the routine behind :func:`numpy.linalg.eigvals`,
+    without numpy's per-call checks and wrapping (measured on an 8x8 matrix: 24 against
+    35 us).
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        If ``a`` is not finite or the QR iteration does not converge (as numpy).
+
+    """
+    if not np.isfinite(a).all():
+        raise np.linalg.LinAlgError("Array must not contain infs or NaNs")
+    wr, wi, _, _, info = scipy.linalg.lapack.dgeev(a, compute_vl=0, compute_vr=0)
+    if info > 0:
+        raise np.linalg.LinAlgError("Eigenvalues did not converge")
+    return wr + 1j * wi
+
+
 def _routh_stable_one(coeffs: list[float]) -> bool:
     """:func:`_routh_stable` of one polynomial, coefficients highest power first."""
     row0 = coeffs[0::2]
@@ -608,8 +638,9 @@ def _find_flutter_one(system: AeroelasticSystem, grid: np.ndarray, method: str, 
 
     The steps of the batched search without its bookkeeping: the whole grid in one block
     (:func:`_first_crossing`), then the Illinois steps (:func:`_illinois`: same updates and
-    stopping tests) on the margins from the eigenvalues (Orlando's formula); the last
-    decomposition, at the root, gives the critical eigenvalue (:func:`_critical_root`).
+    stopping tests) on margins from the eigenvalues (Orlando's formula for the Hurwitz
+    method); the last decomposition, at the root, gives the critical eigenvalue
+    (:func:`_critical_root`).
     """
     n = system.n_modes
     state = system._state_poly[:, 0]  # type: ignore[attr-defined]
@@ -617,7 +648,7 @@ def _find_flutter_one(system: AeroelasticSystem, grid: np.ndarray, method: str, 
 
     def margins(mach: float) -> tuple[float, float, np.ndarray, np.ndarray]:
         a = _horner(state, mach)
-        lam = np.linalg.eigvals(a)
+        lam = _eigvals_one(a)
         if method == "hurwitz":
             f, d = _orlando_margins(lam)
             return float(f), float(d), a, lam
@@ -678,14 +709,14 @@ def _find_flutter_one(system: AeroelasticSystem, grid: np.ndarray, method: str, 
     if unstable0:
         mach = mach_min
         kind = FLUTTER if kind == NONE else kind
-        last = (mach_min, ag[0], np.linalg.eigvals(ag[0]) if lam0 is None else lam0)
+        last = (mach_min, ag[0], _eigvals_one(ag[0]) if lam0 is None else lam0)
     freq = math.nan
     modes = np.full((1, 2), -1)
     part = np.full((1, n), np.nan)
     if found:
         if last is None or last[0] != mach:  # no Illinois step ended at the root
             a = _horner(state, mach)
-            last = (mach, a, np.linalg.eigvals(a))
+            last = (mach, a, _eigvals_one(a))
         _, a, lam = last
         lc = complex(lam[int(np.argmax(lam.real))])  # in units of omega_1
         # a real critical root is divergence (the eigenvalue margin cannot tell them apart)
@@ -756,9 +787,9 @@ def _null_vector(a: np.ndarray, omega: np.ndarray) -> np.ndarray:
     on ``Z = K - w^2 I + i w D``, singular at the crossing: one solve with a generic right-hand
     side returns the null vector, magnified.
     """
-    n = a.shape[1] // 2
+    b, n = a.shape[0], a.shape[1] // 2
     z = -a[:, n:, :n] - 1j * omega[:, None, None] * a[:, n:, n:]
-    z[:, np.arange(n), np.arange(n)] -= (omega**2)[:, None]
+    z.reshape(b, n * n)[:, ::n + 1] -= (omega**2)[:, None]  # the diagonal (z is a new array)
     try:
         return np.linalg.solve(z, _generic_rhs(n))[:, :, 0]
     except np.linalg.LinAlgError:  # exactly singular: the smallest right singular vector

@@ -38,12 +38,11 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-import scipy.linalg.lapack
 
 from fuzzywing.aero.piston import steady_force_coefficients
 from fuzzywing.analysis.registry import AnalysisContext, register_analysis
 from fuzzywing.exceptions import UnknownNameError
-from fuzzywing.structure.base import StructuralModel
+from fuzzywing.structure.base import StructuralModel, solve_with_det_sign
 from fuzzywing.units import G0
 
 __all__ = ["DIVERGED", "NOT_CONVERGED", "NO_TRIM", "STATUS_MESSAGES", "TRIMMED", "TrimResult",
@@ -317,55 +316,24 @@ def _iterate(model: StructuralModel, aero: Any, load: np.ndarray, rtol: float, m
 
 def _dense_solve(model: StructuralModel, coef: np.ndarray, aero: Any, load: np.ndarray,
                  idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Solve ``(K + A_s) u = F`` densely for the samples ``idx``; states and det signs.
+    """Solve ``(K + A_s) u = F`` exactly for the samples ``idx``; states and det signs.
 
-    ``A_s`` comes from :meth:`StructuralModel.steady_aero_stiffness` of the steady force
-    coefficients ``coef`` (B, P) when every sample is solved and its work arrays
-    (``B x P x n_dof`` for the default through the point maps) stay near
-    :data:`DENSE_BLOCK_BYTES`; otherwise from the point maps in column blocks of that size,
-    the maps acting on the whole batch, the solve only on ``idx``.
+    Every sample, with work arrays (``B x P x n_dof`` for the default assembly through the
+    point maps) near :data:`DENSE_BLOCK_BYTES`: the model's
+    :meth:`StructuralModel.steady_aero_solve` of the steady force coefficients ``coef``
+    (B, P). Otherwise ``A_s`` is assembled from the point maps in column blocks of that size,
+    the maps acting on the whole batch, and solved densely on ``idx`` only.
     """
     b, n = model.batch, model.n_dof
-    every = idx.size == b
-    kmat = model.stiffness_matrix()
     block = max(1, min(n, DENSE_BLOCK_BYTES // (8 * b * max(model.surface.n_points, n))))
-    if every and block >= n:
-        kmat = kmat + model.steady_aero_stiffness(coef)
-        load_idx = load
-    else:
-        eye = np.eye(n)
-        kmat, load_idx = kmat[idx], load[idx]  # copies (fancy indexing)
-        for j in range(0, n, block):
-            cols = np.broadcast_to(eye[:, j:j + block], (b, n, min(block, n - j)))
-            kmat[:, :, j:j + block] -= model.point_loads(aero(model.point_slope(cols)))[idx]
-    return _solve_with_sign(kmat, load_idx)
-
-
-def _solve_with_sign(kmat: np.ndarray, load: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Solve ``kmat u = load`` ((B, n, n), (B, n, k)); return ``u`` and the signs of the dets.
-
-    One sample: one LU factorization (LAPACK ``getrf``, ``getrs``) gives both; the sign of
-    ``det`` is that of the product of ``U``'s diagonal, flipped by each row interchange.
-    Measured at ``n = 60``: 50 us against 105 us for ``numpy.linalg.slogdet`` and ``solve``,
-    which factorize twice and check their input. More samples: numpy's stacked routines,
-    whose loop over the samples runs in C.
-
-    Raises
-    ------
-    numpy.linalg.LinAlgError
-        If a matrix is exactly singular (as ``numpy.linalg.solve``).
-
-    """
-    if kmat.shape[0] != 1:
-        sign, _ = np.linalg.slogdet(kmat)
-        return np.linalg.solve(kmat, load), sign
-    lu, piv, info = scipy.linalg.lapack.dgetrf(kmat[0])
-    if info > 0:
-        raise np.linalg.LinAlgError("Singular matrix")
-    swaps = np.count_nonzero(piv != np.arange(piv.size))
-    sign = np.prod(np.sign(np.diagonal(lu))) * (-1.0 if swaps % 2 else 1.0)
-    u, _ = scipy.linalg.lapack.dgetrs(lu, piv, load[0])
-    return u[None], np.array([sign])
+    if idx.size == b and block >= n:
+        return model.steady_aero_solve(coef, load)
+    eye = np.eye(n)
+    kmat, load_idx = model.stiffness_matrix()[idx], load[idx]  # copies (fancy indexing)
+    for j in range(0, n, block):
+        cols = np.broadcast_to(eye[:, j:j + block], (b, n, min(block, n - j)))
+        kmat[:, :, j:j + block] -= model.point_loads(aero(model.point_slope(cols)))[idx]
+    return solve_with_det_sign(kmat, load_idx)
 
 
 @register_analysis("trim", responses={"root_aoa": "rad", "tip_deflection": "m",

@@ -24,7 +24,8 @@ Changes to this contract are additive only; each is noted here with its date.
   slope from :meth:`StructuralModel.point_displacement`), used by the steady trim iteration.
 * 2026-12-14: :meth:`StructuralModel.steady_aero_stiffness` (optional override; the default
   maps the ``n_dof`` unit states through :meth:`StructuralModel.point_slope` and
-  :meth:`StructuralModel.point_loads`), used by the dense trim solve.
+  :meth:`StructuralModel.point_loads`) and :meth:`StructuralModel.steady_aero_solve`
+  (optional override; the default factorizes ``K + A_s`` densely), used by the direct trim.
 """
 
 from __future__ import annotations
@@ -33,8 +34,9 @@ import abc
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg.lapack
 
-__all__ = ["AeroSurface", "ModalResult", "StructuralModel"]
+__all__ = ["AeroSurface", "ModalResult", "StructuralModel", "solve_with_det_sign"]
 
 
 @dataclass(frozen=True)
@@ -199,6 +201,17 @@ class StructuralModel(abc.ABC):
         eye = np.broadcast_to(np.eye(self.n_dof), (self.batch, self.n_dof, self.n_dof))
         return -self.point_loads(coef[:, :, None] * self.point_slope(eye))
 
+    def steady_aero_solve(self, coef: np.ndarray, F: np.ndarray
+                          ) -> tuple[np.ndarray, np.ndarray]:
+        """Solve the steady aeroelastic equilibrium ``(K + A_s) u = F`` exactly.
+
+        ``coef`` (B, P) [N] as in :meth:`steady_aero_stiffness`; ``F`` and ``u`` (B, n_dof, k).
+        Returns ``u`` and the sign of ``det(K + A_s)`` (B,), which tells a state beyond static
+        divergence (``<= 0``). The default factorizes the dense ``K + A_s``; override where
+        its structure allows a cheaper exact solve.
+        """
+        return solve_with_det_sign(self.stiffness_matrix() + self.steady_aero_stiffness(coef), F)
+
     @abc.abstractmethod
     def point_loads(self, f: np.ndarray) -> np.ndarray:
         """Generalized DOF loads of vertical point forces ``f`` (B, P, k) [N] -> (B, n_dof, k).
@@ -227,3 +240,30 @@ class StructuralModel(abc.ABC):
         The load is ``-M r accel_z`` (d'Alembert) for the rigid upward translation ``r``,
         including the attached masses; a positive acceleration loads the wing downward.
         """
+
+
+def solve_with_det_sign(kmat: np.ndarray, rhs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Solve ``kmat u = rhs`` ((B, n, n), (B, n, k)); return ``u`` and the signs of the dets (B,).
+
+    One sample: one LU factorization (LAPACK ``getrf``, ``getrs``) gives both; the sign of
+    ``det`` is that of the product of ``U``'s diagonal, flipped by each row interchange.
+    Measured at ``n = 60``: 50 us against 105 us for ``numpy.linalg.slogdet`` and ``solve``,
+    which factorize twice and check their input. More samples: numpy's stacked routines,
+    whose loop over the samples runs in C.
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        If a matrix is exactly singular (as ``numpy.linalg.solve``).
+
+    """
+    if kmat.shape[0] != 1:
+        sign, _ = np.linalg.slogdet(kmat)
+        return np.linalg.solve(kmat, rhs), sign
+    lu, piv, info = scipy.linalg.lapack.dgetrf(kmat[0])
+    if info > 0:
+        raise np.linalg.LinAlgError("Singular matrix")
+    swaps = np.count_nonzero(piv != np.arange(piv.size))
+    sign = np.prod(np.sign(np.diagonal(lu))) * (-1.0 if swaps % 2 else 1.0)
+    u, _ = scipy.linalg.lapack.dgetrs(lu, piv, rhs[0])
+    return u[None], np.array([sign])

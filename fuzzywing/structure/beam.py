@@ -30,7 +30,12 @@ import numpy as np
 import scipy.linalg
 
 from fuzzywing.exceptions import DomainError
-from fuzzywing.structure.base import AeroSurface, ModalResult, StructuralModel
+from fuzzywing.structure.base import (
+    AeroSurface,
+    ModalResult,
+    StructuralModel,
+    solve_with_det_sign,
+)
 from fuzzywing.structure.sections import section_properties
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -230,7 +235,8 @@ class BeamWing(StructuralModel):
                   "material.shear_modulus": shear_modulus, "material.density": density,
                   "geometry.solidity": solidity}
         checked = _check_all(arrays)
-        b = np.broadcast_shapes(*(v.shape for v in checked))
+        shapes = {v.shape for v in checked}
+        b = shapes.pop() if len(shapes) == 1 else np.broadcast_shapes(*shapes)
         if len(b) != 1:
             raise DomainError(f"beam inputs must be scalars or arrays (B,), found shape {b}",
                               quantity="batch")
@@ -365,15 +371,49 @@ class BeamWing(StructuralModel):
         the arm ``x_ea - x``, ``A_s = [[0, D N_w^T diag(l) N_t], [0, N_t^T diag(m) N_t]]``
         (the maps of :meth:`point_slope` and :meth:`point_loads` in closed form).
         """
-        ref, nb = self._ref, self._nb
+        nb = self._nb
+        a_bt, a_tt = self._steady_aero_blocks(coef)
+        out = np.zeros((self.batch, self.n_dof, self.n_dof))
+        out[:, :nb, nb:] = a_bt
+        out[:, nb:, nb:] = a_tt
+        return out
+
+    def _steady_aero_blocks(self, coef: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The non-zero blocks of :meth:`steady_aero_stiffness`, its torsion columns.
+
+        Returns
+        -------
+        a_bt, a_tt : numpy.ndarray, shapes (B, 2 n_el, n_el) and (B, n_el, n_el)
+            The bending rows [N/rad, N m/rad per the DOFs] and the torsion rows [N m/rad].
+
+        """
+        ref = self._ref
         c4 = coef.reshape(self.batch, -1, CHORD_POINTS.size)  # (B, S, 4), station-major
         arm = self.chord[:, None] * (0.5 - CHORD_POINTS)[None, :]  # x_ea - x, (B, 4)
         lift = c4.sum(axis=2)
         moment = np.einsum("bsq,bq->bs", c4, arm)
-        out = np.zeros((self.batch, self.n_dof, self.n_dof))
-        out[:, :nb, nb:] = self._d[:, :, None] * _apply(ref["nw_t"], lift[:, :, None] * ref["nt"])
-        out[:, nb:, nb:] = _apply(ref["nt_t"], moment[:, :, None] * ref["nt"])
-        return out
+        return (self._d[:, :, None] * _apply(ref["nw_t"], lift[:, :, None] * ref["nt"]),
+                _apply(ref["nt_t"], moment[:, :, None] * ref["nt"]))
+
+    def steady_aero_solve(self, coef: np.ndarray, F: np.ndarray
+                          ) -> tuple[np.ndarray, np.ndarray]:
+        """Solve ``(K + A_s) u = F`` by block back-substitution; ``u`` and ``sign det`` (B,).
+
+        ``K`` is block-diagonal (bending, torsion) and ``A_s`` acts on the twist only
+        (:meth:`steady_aero_stiffness`), so ``K + A_s = [[K_b, A_bt], [0, K_t + A_tt]]``:
+        the twist from the torsion block, then the bending from the unit beam's inverse of
+        ``K_b``; ``det(K + A_s) = det(K_b) det(K_t + A_tt)`` with ``K_b`` positive definite.
+        """
+        ref, nb, span, d = self._ref, self._nb, self.semispan, self._d
+        a_bt, a_tt = self._steady_aero_blocks(coef)
+        k_tt = (self.torsion_stiffness / span)[:, None, None] * ref["kt"] + a_tt
+        u_t, sign = solve_with_det_sign(k_tt, F[:, nb:])
+        u = np.empty(F.shape)
+        u[:, nb:] = u_t
+        fb = (F[:, :nb] - np.matmul(a_bt, u_t)) / d[:, :, None]
+        u[:, :nb] = (span**3 / self.bending_stiffness)[:, None, None] / d[:, :, None] * \
+            _apply(ref["kb_inv"], fb)
+        return u, sign
 
     def point_loads(self, f: np.ndarray) -> np.ndarray:
         """Transpose of the ``w`` map: point forces (B, P, k) -> DOF loads (B, n_dof, k)."""

@@ -214,7 +214,7 @@ def test_trim_analysis_warns_about_samples_it_cannot_trim():
 
 def test_one_sample_lu_solve_and_sign_equal_numpy():
     # one sample: one LU for the solution and the sign of det; more: numpy's stacked routines
-    from fuzzywing.analysis.trim import _solve_with_sign
+    from fuzzywing.structure.base import solve_with_det_sign as _solve_with_sign
 
     rng = np.random.default_rng(12)
     for shift in (8.0, -8.0, 0.0):  # positive, negative and either sign of det

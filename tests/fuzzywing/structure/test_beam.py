@@ -268,3 +268,28 @@ def test_stress_of_few_and_many_load_cases_agree(problem):
                                rtol=1e-9, atol=1e-9 * np.abs(curv).max())
     np.testing.assert_allclose(np.einsum("ij,bjk->bik", m._ref["twist_rate"], u[:, m._nb:]),
                                rate, rtol=1e-12, atol=1e-12 * np.abs(rate).max())
+
+
+@pytest.mark.parametrize("b", [1, 3])  # one sample (one LU) and a stack
+def test_block_solve_of_the_steady_equilibrium_matches_the_dense_solve(problem, b):
+    from fuzzywing.aero.piston import steady_force_coefficients
+    from fuzzywing.structure.base import StructuralModel
+
+    m = _varied_beams(problem, b)
+    p = nominal(problem, b)
+    rng = np.random.default_rng(10)
+    f = rng.normal(size=(b, m.n_dof, 2))
+    signs = []
+    # Mach 2 lies below static divergence (about 12 for the nominal beam, test_trim), Mach 25
+    # beyond it for some of these beams: both signs of det(K + A_s)
+    for mach in (2.0, 25.0):
+        coef = steady_force_coefficients(m.surface, np.full(b, mach), p["flight.density"],
+                                         p["flight.speed_of_sound"], 2, 1.4)
+        u, sign = m.steady_aero_solve(coef, f)
+        dense_u, dense_sign = StructuralModel.steady_aero_solve(m, coef, f)  # the default
+        np.testing.assert_array_equal(sign, dense_sign)
+        signs.extend(sign)
+        np.testing.assert_allclose(u, dense_u, rtol=1e-9, atol=1e-12 * np.abs(dense_u).max())
+        kmat = m.stiffness_matrix() + m.steady_aero_stiffness(coef)
+        np.testing.assert_allclose(kmat @ u, f, atol=1e-9 * np.abs(f).max())
+    assert signs[:b] == [1.0] * b and -1.0 in signs[b:]
