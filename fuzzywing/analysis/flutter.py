@@ -24,15 +24,22 @@ bracketing and root-finding functions (``method="hurwitz"``); ``method="eig"`` u
 real part of the eigenvalues instead, as a cross-check. At the root the eigenvalues give the
 flutter frequency and the eigenvector the participating (coalescing) modes;
 :func:`track_modes` follows the branches across ``M`` by eigenvector correlation.
+
+A batch of one system (one design, the optimizers' case) takes the same steps on Python floats
+(:func:`_find_flutter_one`): the root finder's Hurwitz margins then come from the eigenvalues
+by Orlando's formula, one LAPACK call per step instead of the ``2n`` matrix products of the
+characteristic polynomial, and the decomposition of the last step gives the flutter frequency.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+import scipy.linalg.lapack
 import scipy.optimize
 
 from fuzzywing.aero.piston import PistonMatrices, generalized_matrices
@@ -57,6 +64,12 @@ HURWITZ_MAX_MODES = 6
 
 #: Kinds of instability reported in :attr:`FlutterResult.kind`.
 NONE, FLUTTER, DIVERGENCE = 0, 1, 2
+
+
+def _batch_vector(value: np.ndarray | float, b: int) -> np.ndarray:
+    """``value`` as a new float array (B,), broadcast when it is not one already."""
+    v = np.asarray(value)
+    return (v if v.shape == (b,) else np.broadcast_to(v, (b,))).astype(float)
 
 
 @dataclass(frozen=True)
@@ -95,9 +108,8 @@ class AeroelasticSystem:
         dp[0][:, idx, idx] = 2.0 * self.damping_ratio[:, None] * self.omega / s[:, None]
         c_k = (2.0 * self.rho * self.a**2 / s**2)[:, None, None]
         c_d = (2.0 * self.rho * self.a / s)[:, None, None]
-        for k in range(terms):
-            kp[k + 1] = c_k * self.piston.stiffness_terms[:, k]
-            dp[k] += c_d * self.piston.damping_terms[:, k]
+        kp[1:] = c_k * self.piston.stiffness_terms.transpose(1, 0, 2, 3)
+        dp[:terms] += c_d * self.piston.damping_terms.transpose(1, 0, 2, 3)
         sp = np.zeros((terms + 1, b, 2 * n, 2 * n))
         sp[0][:, :n, n:] = np.eye(n)
         sp[:, :, n:, :n] = -kp
@@ -123,12 +135,18 @@ class AeroelasticSystem:
         w, wx = model.point_displacement(modal.shapes)
         piston = generalized_matrices(model.surface, w, wx, order, gamma)
         b = model.batch
-        zeta = np.broadcast_to(np.asarray(damping_ratio, float), (b,)).copy()
-        if np.any(~np.isfinite(zeta) | (zeta < 0)):
-            raise DomainError("structural damping ratio must be finite and >= 0",
-                              quantity="structural_damping")
-        return cls(modal.omega, piston, np.broadcast_to(rho, (b,)).astype(float),
-                   np.broadcast_to(a, (b,)).astype(float), zeta)
+        if np.ndim(damping_ratio) == 0:  # the usual float option, checked as a float
+            z = float(damping_ratio)
+            if not (math.isfinite(z) and z >= 0):
+                raise DomainError("structural damping ratio must be finite and >= 0",
+                                  quantity="structural_damping")
+            zeta = np.full(b, z)
+        else:
+            zeta = np.broadcast_to(np.asarray(damping_ratio, float), (b,)).copy()
+            if np.any(~np.isfinite(zeta) | (zeta < 0)):
+                raise DomainError("structural damping ratio must be finite and >= 0",
+                                  quantity="structural_damping")
+        return cls(modal.omega, piston, _batch_vector(rho, b), _batch_vector(a, b), zeta)
 
     @property
     def batch(self) -> int:
@@ -231,17 +249,20 @@ def _charpoly(a: np.ndarray) -> np.ndarray:
     b, n, _ = a.shape
     coeffs = np.empty((b, n + 1))
     coeffs[:, 0] = 1.0
-    m = a.copy()
-    ck = -a.reshape(b, n * n)[:, ::n + 1].sum(axis=1)  # minus the trace
-    coeffs[:, 1] = ck
-    m.reshape(b, n * n)[:, ::n + 1] += ck[:, None]
+    # two work matrices written in turn, with views of their diagonals made once: each step
+    # is a product, a trace and a diagonal update, without new arrays
+    work = [a.copy(), np.empty_like(a)]
+    diags = [w.reshape(b, n * n)[:, ::n + 1] for w in work]
+    ck = -np.add.reduce(diags[0], axis=1, keepdims=True)  # minus the trace
+    coeffs[:, 1:2] = ck
+    diags[0] += ck
     for k in range(2, n + 1):
-        am = np.matmul(a, m)
-        flat = am.reshape(b, n * n)
-        ck = flat[:, ::n + 1].sum(axis=1) / -k
-        coeffs[:, k] = ck
-        flat[:, ::n + 1] += ck[:, None]
-        m = am
+        m, am = work[k % 2], work[(k + 1) % 2]  # m = M_(k-1); am = A M_(k-1)
+        np.matmul(a, m, out=am)
+        d = diags[(k + 1) % 2]
+        ck = np.add.reduce(d, axis=1, keepdims=True) / -k
+        coeffs[:, k:k + 1] = ck
+        d += ck
     return coeffs
 
 
@@ -281,17 +302,61 @@ def _hurwitz_last(coeffs: np.ndarray) -> np.ndarray:
     return np.linalg.det(padded[:, _hurwitz_index(n1 - 1)])
 
 
+@lru_cache(maxsize=8)
+def _root_pairs(n: int) -> tuple[np.ndarray, np.ndarray, float]:
+    """Index pairs ``i < j`` of ``n`` roots and the sign ``(-1)^(n(n-1)/2)`` of Orlando's rule."""
+    i, j = np.triu_indices(n, 1)
+    return i, j, (-1.0) ** (n * (n - 1) // 2)
+
+
+def _orlando_margins(lam: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Hurwitz margins of the monic characteristic polynomials with roots ``lam`` (..., N).
+
+    Orlando's formula: the last Hurwitz determinant of a monic polynomial of degree ``N`` is
+    ``Delta_{N-1} = (-1)^(N(N-1)/2) prod_{i<j} (lambda_i + lambda_j)`` (Gantmacher, *Theory
+    of Matrices* II, Ch. XV), and ``p(0) = prod(-lambda_i)``. The same functions as
+    ``_hurwitz_last(_charpoly(a))`` and ``_charpoly(a)[:, -1]`` up to rounding, from one
+    eigenvalue decomposition instead of the polynomial's ``N`` matrix products.
+
+    Returns
+    -------
+    delta, p0 : numpy.ndarray, shape (...)
+        ``Delta_{N-1}`` and ``p(0)`` [in the time scale of the eigenvalues].
+
+    """
+    i, j, sign = _root_pairs(lam.shape[-1])
+    # the roots come in conjugate pairs, so both products are real up to rounding
+    delta = sign * (lam[..., i] + lam[..., j]).prod(axis=-1).real
+    return delta, (-lam).prod(axis=-1).real
+
+
+#: Largest batch whose root finder takes the Hurwitz margins from the eigenvalues by
+#: Orlando's formula (internal method ``"orlando"``) instead of the characteristic polynomial:
+#: one LAPACK call against the ``N`` Python-level steps of Faddeev-LeVerrier, cheaper while
+#: few systems are evaluated together (measured on 8x8 systems: 50 against 95 us for one
+#: system, about equal at four). Decided per search, not per step, so that a sample's result
+#: does not depend on how many others are still iterating.
+ORLANDO_MAX_BATCH = 3
+
+
+def _hurwitz_margins(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``Delta_{N-1}`` and ``p(0) = det(-A) = det K`` (scaled) of state matrices ``a`` (B, N, N)."""
+    c = _charpoly(a)
+    return _hurwitz_last(c), c[:, -1]
+
+
 def _margins(system: AeroelasticSystem, mach: np.ndarray | float, method: str
              ) -> tuple[np.ndarray, np.ndarray]:
     """Flutter and divergence margins (B,): both > 0 while stable (near the start path)."""
     a = system._scaled(system._state_poly, mach)  # type: ignore[attr-defined]
     if method == "hurwitz":
-        c = _charpoly(a)
-        return _hurwitz_last(c), c[:, -1]  # p(0) = det(-A) = det K (scaled)
+        return _hurwitz_margins(a)
+    if method == "orlando":  # the same functions from the eigenvalues
+        return _orlando_margins(np.linalg.eigvals(a))
     div = np.linalg.det(system._scaled(system._stiff_poly, mach))  # type: ignore[attr-defined]
     if method == "eig":
         return -np.linalg.eigvals(a).real.max(axis=1), div
-    raise DomainError(f"unknown flutter method {method!r}; available: eig, hurwitz",
+    raise DomainError(f"unknown flutter method {method!r}; available: eig, hurwitz, orlando",
                       quantity="flutter_method")
 
 
@@ -440,18 +505,22 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
     if grid_points < 2:
         raise DomainError("flutter grid needs at least 2 points", quantity="flutter_grid_points")
     b, n = system.batch, system.n_modes
-    grid = np.linspace(mach_min, mach_max, int(grid_points))
+    grid = _grid(float(mach_min), float(mach_max), int(grid_points))
     if method == "auto":
         method = "hurwitz" if n <= HURWITZ_MAX_MODES else "eig"
     if method not in ("hurwitz", "eig"):
         raise DomainError(f"unknown flutter method {method!r}; available: auto, eig, hurwitz",
                           quantity="flutter_method")
+    if b == 1:
+        return _find_flutter_one(system, grid, method, xtol, maxiter, float(mach_min),
+                                 float(mach_max))
     a0 = system._scaled(system._state_poly, mach_min)  # type: ignore[attr-defined]
     if b <= 8 or n > HURWITZ_MAX_MODES:  # few systems (eigenvalues are cheaper) or many modes
         unstable0 = np.linalg.eigvals(a0).real.max(axis=1) >= 0
     else:
         unstable0 = ~_routh_stable(_charpoly(a0))
     lo, hi, flo, fhi, kind, nfev = _first_crossing(system, grid, method, "both")
+    refine = "orlando" if method == "hurwitz" and b <= ORLANDO_MAX_BATCH else method
     mach = np.full(b, float(mach_max))
     found = kind > NONE
     for k in (FLUTTER, DIVERGENCE):
@@ -462,7 +531,7 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
 
         def func(m: np.ndarray, i: np.ndarray, sub: AeroelasticSystem = sub, k: int = k
                  ) -> np.ndarray:
-            f, d = _margins(sub if i.size == sub.batch else sub.take(i), m, method)
+            f, d = _margins(sub if i.size == sub.batch else sub.take(i), m, refine)
             return f if k == FLUTTER else d
 
         root, nf = _illinois(func, lo[idx], hi[idx], flo[idx], fhi[idx], xtol, maxiter)
@@ -489,6 +558,178 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
         part[idx] = amp
         modes[idx] = np.sort(np.argsort(-amp, axis=1)[:, :2], axis=1) if n > 1 else 0
     return FlutterResult(mach, freq, found, kind, modes, part, unstable0, nfev, float(mach_max))
+
+
+@lru_cache(maxsize=16)
+def _grid(mach_min: float, mach_max: float, points: int) -> np.ndarray:
+    """The bracketing grid (read-only: it is shared between calls)."""
+    grid = np.linspace(mach_min, mach_max, points)
+    grid.flags.writeable = False
+    return grid
+
+
+def _horner(poly: np.ndarray, mach: float | np.ndarray) -> np.ndarray:
+    """``sum_j M^j poly[j]`` of one system's matrix polynomial ``poly`` (T+1, m, m).
+
+    ``mach`` is a float (result (m, m)) or an array (G,) (result (G, m, m)). The operations of
+    :meth:`AeroelasticSystem._scaled` in the same order, so the matrices agree bit for bit
+    with those of the batched search.
+    """
+    m = mach if np.ndim(mach) == 0 else np.asarray(mach)[:, None, None]
+    if poly.shape[0] == 1:
+        return np.broadcast_to(poly[0], np.shape(poly[0] * m)).copy()
+    out = poly[-1] * m
+    for j in range(poly.shape[0] - 2, 0, -1):
+        out += poly[j]
+        out *= m
+    out += poly[0]
+    return out
+
+
+def _eigvals_one(a: np.ndarray) -> np.ndarray:
+    """Eigenvalues (complex) of one real square matrix ``a``.
+
+    LAPACK ``dgeev`` called directly, the routine behind :func:`numpy.linalg.eigvals`,
+    without numpy's per-call checks and wrapping (measured on an 8x8 matrix: 24 against
+    35 us).
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        If ``a`` is not finite or the QR iteration does not converge (as numpy).
+
+    """
+    if not np.isfinite(a).all():
+        raise np.linalg.LinAlgError("Array must not contain infs or NaNs")
+    wr, wi, _, _, info = scipy.linalg.lapack.dgeev(a, compute_vl=0, compute_vr=0)
+    if info > 0:
+        raise np.linalg.LinAlgError("Eigenvalues did not converge")
+    return wr + 1j * wi
+
+
+def _routh_stable_one(coeffs: list[float]) -> bool:
+    """:func:`_routh_stable` of one polynomial, coefficients highest power first."""
+    row0 = coeffs[0::2]
+    row1 = coeffs[1::2]
+    row1 += [0.0] * (len(row0) - len(row1))
+    if not (row0[0] > 0 and (len(coeffs) == 1 or row1[0] > 0)):
+        return False
+    for _ in range(len(coeffs) - 2):
+        factor = row0[0] / row1[0]  # row1[0] > 0 here
+        row0, row1 = row1, [a - factor * b for a, b in zip(row0[1:], row1[1:], strict=True)]
+        row1.append(0.0)
+        if not row1[0] > 0:  # a zero (the singular case) or NaN is not stable
+            return False
+    return True
+
+
+def _ieee_ratio(p: float, q: float) -> float:
+    """``p / q`` of Python floats with the IEEE result (inf or NaN) where ``q`` is zero."""
+    if q != 0.0:
+        return p / q
+    if p == 0.0 or math.isnan(p):
+        return math.nan
+    return math.copysign(math.inf, p) * math.copysign(1.0, q)
+
+
+def _find_flutter_one(system: AeroelasticSystem, grid: np.ndarray, method: str, xtol: float,
+                      maxiter: int, mach_min: float, mach_max: float) -> FlutterResult:
+    """:func:`find_flutter` of a batch of one system, with Python floats for the scalars.
+
+    The steps of the batched search without its bookkeeping: the whole grid in one block
+    (:func:`_first_crossing`), then the Illinois steps (:func:`_illinois`: same updates and
+    stopping tests) on margins from the eigenvalues (Orlando's formula for the Hurwitz
+    method); the last decomposition, at the root, gives the critical eigenvalue
+    (:func:`_critical_root`).
+    """
+    n = system.n_modes
+    state = system._state_poly[:, 0]  # type: ignore[attr-defined]
+    stiff = system._stiff_poly[:, 0]  # type: ignore[attr-defined]
+
+    def margins(mach: float) -> tuple[float, float, np.ndarray, np.ndarray]:
+        a = _horner(state, mach)
+        lam = _eigvals_one(a)
+        if method == "hurwitz":
+            f, d = _orlando_margins(lam)
+            return float(f), float(d), a, lam
+        return -float(lam.real.max()), float(np.linalg.det(_horner(stiff, mach))), a, lam
+
+    ag = _horner(state, grid)  # (G, 2n, 2n); ag[0] is at mach_min
+    lam0: np.ndarray | None = None
+    if method == "hurwitz":
+        c = _charpoly(ag)
+        fl, dv = _hurwitz_last(c), c[:, -1]
+        # stability at the start from the polynomial at hand (Routh, as the large batches)
+        unstable0 = not _routh_stable_one(c[0].tolist())
+    else:
+        lam_grid = np.linalg.eigvals(ag)
+        fl, dv = -lam_grid.real.max(axis=1), np.linalg.det(_horner(stiff, grid))
+        lam0 = lam_grid[0]
+        unstable0 = bool(lam0.real.max() >= 0)
+    nfev = int(grid.size)
+    bad = (fl[1:] <= 0) | (dv[1:] <= 0)
+    t = int(np.argmax(bad)) if bad.size else 0
+    kind = NONE
+    mach = mach_max
+    last: tuple[float, np.ndarray, np.ndarray] | None = None
+    if bad.size and bad[t]:
+        pf, cf, pd, cd = float(fl[t]), float(fl[t + 1]), float(dv[t]), float(dv[t + 1])
+        hit_f, hit_d = cf <= 0, cd <= 0
+        # where both flipped in one interval, keep the one that flipped first (linear guess)
+        use_d = hit_d and (not hit_f or _ieee_ratio(pd, pd - cd) < _ieee_ratio(pf, pf - cf))
+        kind = DIVERGENCE if use_d else FLUTTER
+        lo, hi = float(grid[t]), float(grid[t + 1])
+        flo, fhi = (pd, cd) if use_d else (pf, cf)
+        ftol = 1e-3 * xtol * float(np.maximum(abs(flo), abs(fhi)))  # NaN-propagating max
+        x = 0.5 * (lo + hi)
+        side = 0
+        for _ in range(maxiter):
+            xa = hi - _ieee_ratio(fhi * (hi - lo), fhi - flo)
+            if not (math.isfinite(xa) and lo < xa < hi):
+                xa = 0.5 * (lo + hi)
+            step = abs(xa - x)
+            x = xa
+            f, d, a, lam = margins(xa)
+            last = (xa, a, lam)
+            fx = d if use_d else f
+            nfev += 1
+            pos = fx > 0  # root in (x, hi] when f(x) > 0, else in [lo, x]
+            if pos:
+                lo, fl_new, fh_new = xa, fx, fhi
+            else:
+                hi, fl_new, fh_new = xa, flo, fx
+            # Illinois: halve the value kept at an end point that survives twice in a row
+            fhi = 0.5 * fh_new if pos and side == 1 else fh_new
+            flo = 0.5 * fl_new if not pos and side == -1 else fl_new
+            side = 1 if pos else -1
+            if hi - lo <= xtol * hi or step <= xtol * xa or abs(fx) <= ftol:
+                break
+        mach = x
+    found = kind > NONE or unstable0
+    if unstable0:
+        mach = mach_min
+        kind = FLUTTER if kind == NONE else kind
+        last = (mach_min, ag[0], _eigvals_one(ag[0]) if lam0 is None else lam0)
+    freq = math.nan
+    modes = np.full((1, 2), -1)
+    part = np.full((1, n), np.nan)
+    if found:
+        if last is None or last[0] != mach:  # no Illinois step ended at the root
+            a = _horner(state, mach)
+            last = (mach, a, _eigvals_one(a))
+        _, a, lam = last
+        lc = complex(lam[int(np.argmax(lam.real))])  # in units of omega_1
+        # a real critical root is divergence (the eigenvalue margin cannot tell them apart)
+        if abs(lc.imag) <= 1e-6:
+            kind = DIVERGENCE
+        w = 0.0 if kind == DIVERGENCE else abs(lc.imag)
+        freq = w * float(system.omega[0, 0])
+        part = np.abs(_null_vector(a[None], np.array([w])))
+        part /= part.max(axis=1, keepdims=True)
+        modes = np.sort(np.argsort(-part, axis=1)[:, :2], axis=1) if n > 1 else \
+            np.zeros((1, 2), int)
+    return FlutterResult(np.array([mach]), np.array([freq]), np.array([found]),
+                         np.array([kind]), modes, part, np.array([unstable0]), nfev, mach_max)
 
 
 def _critical_root(system: AeroelasticSystem, a: np.ndarray, kind: np.ndarray) -> np.ndarray:
@@ -531,6 +772,14 @@ def _critical_root(system: AeroelasticSystem, a: np.ndarray, kind: np.ndarray) -
     return out
 
 
+@lru_cache(maxsize=8)
+def _generic_rhs(n: int) -> np.ndarray:
+    """The right-hand side (1, n, 1) of the inverse iteration of :func:`_null_vector`."""
+    rhs = np.linspace(1.0, 2.0, n)[None, :, None]
+    rhs.flags.writeable = False
+    return rhs
+
+
 def _null_vector(a: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """Modal amplitudes ``q`` (B, n) of the motion ``q e^(i w t)`` at the crossing.
 
@@ -538,13 +787,11 @@ def _null_vector(a: np.ndarray, omega: np.ndarray) -> np.ndarray:
     on ``Z = K - w^2 I + i w D``, singular at the crossing: one solve with a generic right-hand
     side returns the null vector, magnified.
     """
-    b, n2, _ = a.shape
-    n = n2 // 2
+    b, n = a.shape[0], a.shape[1] // 2
     z = -a[:, n:, :n] - 1j * omega[:, None, None] * a[:, n:, n:]
-    z[:, np.arange(n), np.arange(n)] -= (omega**2)[:, None]
-    rhs = np.broadcast_to(np.linspace(1.0, 2.0, n)[None, :, None], (b, n, 1))
+    z.reshape(b, n * n)[:, ::n + 1] -= (omega**2)[:, None]  # the diagonal (z is a new array)
     try:
-        return np.linalg.solve(z, rhs)[:, :, 0]
+        return np.linalg.solve(z, _generic_rhs(n))[:, :, 0]
     except np.linalg.LinAlgError:  # exactly singular: the smallest right singular vector
         return np.linalg.svd(z)[2][:, -1, :].conj()
 

@@ -42,7 +42,7 @@ import numpy as np
 from fuzzywing.aero.piston import steady_force_coefficients
 from fuzzywing.analysis.registry import AnalysisContext, register_analysis
 from fuzzywing.exceptions import UnknownNameError
-from fuzzywing.structure.base import StructuralModel
+from fuzzywing.structure.base import StructuralModel, solve_with_det_sign
 from fuzzywing.units import G0
 
 __all__ = ["DIVERGED", "NOT_CONVERGED", "NO_TRIM", "STATUS_MESSAGES", "TRIMMED", "TrimResult",
@@ -226,7 +226,7 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
     rhs = [model.point_loads(f_alpha)]
     if inertia_accel is not None:
         rhs.append(model.inertia_loads(inertia_accel)[:, :, None])
-    load = np.concatenate(rhs, axis=2)  # (B, n_dof, 1 or 2)
+    load = rhs[0] if len(rhs) == 1 else np.concatenate(rhs, axis=2)  # (B, n_dof, 1 or 2)
     n = model.n_dof
     solver = getattr(model, "solve_with_aero", None)
     fallback = method == "auto"
@@ -245,7 +245,7 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
         u, sign = solver(coef2, load, return_sign=True)
         status[~(sign > 0)] = DIVERGED
     elif method == "direct":
-        u, sign = _dense_solve(model, aero, load, np.arange(b))
+        u, sign = _dense_solve(model, coef2, aero, load, np.arange(b))
         status[~(sign > 0)] = DIVERGED
     else:
         u, done, nit = _iterate(model, aero, load, rtol, maxiter)
@@ -254,7 +254,7 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
             # a slow or oscillating iteration (spectral radius of K^-1 A_s near one, possibly a
             # complex pair) or a state beyond divergence: the exact solve tells which
             idx = np.flatnonzero(~done)
-            u_idx, sign = _dense_solve(model, aero, load, idx)
+            u_idx, sign = _dense_solve(model, coef2, aero, load, idx)
             u = u.copy()
             u[idx] = u_idx
             status[idx] = np.where(sign > 0, TRIMMED, DIVERGED)
@@ -272,8 +272,9 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
     status[(status == TRIMMED) & ~(lift_alpha > 0)] = NO_TRIM
     state = alpha[:, None] * u[:, :, 0] + (u[:, :, 1] if u.shape[2] > 1 else 0.0)
     bad = status != TRIMMED
-    alpha = np.where(bad, np.nan, alpha)
-    state = np.where(bad[:, None], np.nan, state)
+    if bad.any():
+        alpha[bad] = np.nan
+        state[bad] = np.nan
     tip = np.einsum("bd,bd->b", model.tip_vector, state)
     stress = model.stress(state[:, :, None])[:, 0]
     return TrimResult(alpha, state, tip, stress, np.where(bad, np.nan, lift), fraction, nit,
@@ -313,31 +314,26 @@ def _iterate(model: StructuralModel, aero: Any, load: np.ndarray, rtol: float, m
     return u, done, nit
 
 
-def _dense_solve(model: StructuralModel, aero: Any, load: np.ndarray, idx: np.ndarray
-                 ) -> tuple[np.ndarray, np.ndarray]:
-    """Solve ``(K + A_s) u = F`` densely for the samples ``idx``; states and det signs.
+def _dense_solve(model: StructuralModel, coef: np.ndarray, aero: Any, load: np.ndarray,
+                 idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Solve ``(K + A_s) u = F`` exactly for the samples ``idx``; states and det signs.
 
-    ``A_s`` is assembled from ``n_dof`` unit states through the point maps, in column blocks
-    that keep the work arrays (``B x P x block``) near :data:`DENSE_BLOCK_BYTES`; the maps act on
-    the whole batch, the solve only on ``idx``.
+    Every sample, with work arrays (``B x P x n_dof`` for the default assembly through the
+    point maps) near :data:`DENSE_BLOCK_BYTES`: the model's
+    :meth:`StructuralModel.steady_aero_solve` of the steady force coefficients ``coef``
+    (B, P). Otherwise ``A_s`` is assembled from the point maps in column blocks of that size,
+    the maps acting on the whole batch, and solved densely on ``idx`` only.
     """
     b, n = model.batch, model.n_dof
-    every = idx.size == b
-    kmat = model.stiffness_matrix()
     block = max(1, min(n, DENSE_BLOCK_BYTES // (8 * b * max(model.surface.n_points, n))))
+    if idx.size == b and block >= n:
+        return model.steady_aero_solve(coef, load)
     eye = np.eye(n)
-    if every and block >= n:
-        wx_unit = model.point_slope(np.broadcast_to(eye, (b, n, n)))
-        kmat = kmat - model.point_loads(aero(wx_unit))
-        load_idx = load
-    else:
-        kmat, load_idx = kmat[idx], load[idx]  # copies (fancy indexing)
-        for j in range(0, n, block):
-            cols = np.broadcast_to(eye[:, j:j + block], (b, n, min(block, n - j)))
-            kmat[:, :, j:j + block] -= model.point_loads(aero(model.point_slope(cols)))[idx]
-    sign, _ = np.linalg.slogdet(kmat)
-    u = np.linalg.solve(kmat, load_idx)
-    return u, sign
+    kmat, load_idx = model.stiffness_matrix()[idx], load[idx]  # copies (fancy indexing)
+    for j in range(0, n, block):
+        cols = np.broadcast_to(eye[:, j:j + block], (b, n, min(block, n - j)))
+        kmat[:, :, j:j + block] -= model.point_loads(aero(model.point_slope(cols)))[idx]
+    return solve_with_det_sign(kmat, load_idx)
 
 
 @register_analysis("trim", responses={"root_aoa": "rad", "tip_deflection": "m",
