@@ -50,7 +50,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -114,6 +114,8 @@ _ISA_TROPOPAUSE = 11000.0  # [m]
 #: Smallest batch whose PSD responses come from the stacked eigen-decompositions (a single
 #: design keeps the direct solve).
 BATCHED_MIN = 8
+#: Samples per block of the batched frequency response (work arrays of a few MB).
+_FREQ_BLOCK = 16
 #: Time samples per call of the stress recovery on the discrete gust's history.
 _STRESS_CHUNK = 64
 
@@ -243,6 +245,24 @@ class GustModel:
     n_x: int
     rigid_body: bool
     omega: np.ndarray
+    #: Work shared by the two approaches (the stacked eigen-decomposition of ``a``).
+    _cache: dict[str, Any] = field(default_factory=dict, init=False, repr=False, compare=False)
+
+
+def _stacked_eig(model: GustModel) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Eigenvalues (B, ns), eigenvectors (B, ns, ns) of ``model.a`` and where they are usable.
+
+    ``numpy.linalg.eig`` of the stack, computed once per model (the discrete gust's step
+    matrix ``exp(A dt)`` has the same eigenvectors and the eigenvalues ``exp(lambda dt)``, and
+    the frequency response is a sum over the same modes). A sample is usable (third array,
+    (B,) bool) when its eigenvector matrix has a condition number of at most 1e8.
+    """
+    if "eig" not in model._cache:
+        lam, vec = np.linalg.eig(model.a)
+        with np.errstate(all="ignore"):
+            cond = np.linalg.cond(vec)
+        model._cache["eig"] = (lam, vec, np.isfinite(cond) & (cond <= 1e8))
+    return model._cache["eig"]
 
 
 def _leading_edge_delay(x: np.ndarray, y: np.ndarray, speed: np.ndarray) -> np.ndarray:
@@ -252,13 +272,20 @@ def _leading_edge_delay(x: np.ndarray, y: np.ndarray, speed: np.ndarray) -> np.n
     of the points' stations); delays are relative to the first point reached.
     """
     out = np.zeros_like(x)
+    # the strips are a property of the geometry, which most samples of a batch share: the
+    # (P, P) search runs once per distinct point layout
+    lead: dict[bytes, np.ndarray] = {}
     for s in range(x.shape[0]):
-        ys = y[s]
-        ptp = float(np.ptp(ys))
-        tol = 0.5 * ptp / max(np.sqrt(ys.size), 1.0) if ptp > 0 else np.inf
-        near = np.abs(ys[:, None] - ys[None, :]) <= tol
-        xle = np.where(near, x[s][None, :], np.inf).min(axis=1)
-        out[s] = (xle - xle.min()) / speed[s]
+        key = x[s].tobytes() + y[s].tobytes()
+        dist = lead.get(key)
+        if dist is None:
+            ys = y[s]
+            ptp = float(np.ptp(ys))
+            tol = 0.5 * ptp / max(np.sqrt(ys.size), 1.0) if ptp > 0 else np.inf
+            near = np.abs(ys[:, None] - ys[None, :]) <= tol
+            xle = np.where(near, x[s][None, :], np.inf).min(axis=1)
+            dist = lead[key] = xle - xle.min()
+        out[s] = dist / speed[s]
     return out
 
 
@@ -482,17 +509,15 @@ def discrete_gust_response(model: GustModel, *, speed: float | np.ndarray,
     nx = model.n_x
     x_out = np.zeros((b, nx, n_out))
     todo = np.arange(b)
+    wg_first = None  # the gust at the first strip, when the batched path has formed it
     if b >= BATCHED_MIN if batched is None else batched:
-        groups = [_delay_groups(model, s) for s in range(b)]
-        ng = max(d.size for d, _ in groups)
-        tau = np.zeros((b, ng))
-        wts = np.zeros((b, nx, ng))
-        for s, (d, w) in enumerate(groups):
-            tau[s, :d.size] = d
-            wts[s, :, :d.size] = w
+        tau, wts = _batched_delay_groups(model)
         wg = one_minus_cosine_gust(v[:, None, None] * (t[None, None, :] - tau[:, :, None]),
                                    um[:, None, None], lg[:, None, None])  # (B, G, k)
-        states, good = _batched_foh_response(model.a, model.b, np.matmul(wts, wg), dt)
+        if np.all(tau[:, 0] == 0.0):  # the first group is the first strip's
+            wg_first = wg[:, 0]
+        states, good = _batched_foh_response(model.a, model.b, np.matmul(wts, wg), dt,
+                                             rows=nx, eig=_stacked_eig(model))
         x_out[good] = states[good, :nx]
         todo = np.flatnonzero(~good)
     for s in todo.tolist():
@@ -513,7 +538,10 @@ def discrete_gust_response(model: GustModel, *, speed: float | np.ndarray,
         sig = np.concatenate([stress_history(stress, q[:, :, i:i + _STRESS_CHUNK])
                               for i in range(0, n_out, _STRESS_CHUNK)], axis=1)
         peak = sig.max(axis=1)
-    wg0 = one_minus_cosine_gust(v[:, None] * t[None, :], um[:, None], lg[:, None])
+    if wg_first is None:
+        wg0 = one_minus_cosine_gust(v[:, None] * t[None, :], um[:, None], lg[:, None])
+    else:
+        wg0 = wg_first
     return GustResult(t=np.broadcast_to(t, (b, n_out)).copy(), gust_velocity=wg0,
                       plunge=x_out[:, 0, :] if rigid else np.zeros((b, n_out)), modal=q,
                       stress=sig, max_stress=peak)
@@ -525,6 +553,33 @@ def _delay_groups(model: GustModel, s: int) -> tuple[np.ndarray, np.ndarray]:
     weights = np.zeros((model.n_x, delays.size))
     np.add.at(weights.T, inverse, model.gust_weights[s].T)
     return delays, weights
+
+
+def _batched_delay_groups(model: GustModel) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_delay_groups` of every sample, padded to the largest group count G.
+
+    Returns the delays (B, G) [s] and summed gust weights (B, nx, G) (padding: delay 0, weight
+    0, which adds nothing). The weights of a group are summed in the order of the points, as
+    the per-sample routine does, so the two agree to the last bit.
+    """
+    delay = model.delay
+    b, p = delay.shape
+    order = np.argsort(delay, axis=1, kind="stable")
+    ranked = np.take_along_axis(delay, order, axis=1)
+    first = np.ones((b, p), dtype=bool)
+    first[:, 1:] = ranked[:, 1:] != ranked[:, :-1]
+    group_sorted = np.cumsum(first, axis=1) - 1
+    ng = int(group_sorted[:, -1].max()) + 1
+    group = np.empty((b, p), dtype=np.intp)
+    np.put_along_axis(group, order, group_sorted, axis=1)
+    tau = np.zeros((b, ng))
+    rows, cols = np.nonzero(first)
+    tau[rows, group_sorted[rows, cols]] = ranked[rows, cols]
+    flat = (np.arange(b)[:, None] * ng + group).ravel()
+    wts = np.stack([np.bincount(flat, weights=model.gust_weights[:, i, :].ravel(),
+                                minlength=b * ng).reshape(b, ng)
+                    for i in range(model.n_x)], axis=1)
+    return tau, wts
 
 
 def _foh_response(a: np.ndarray, bmat: np.ndarray, u: np.ndarray, dt: float) -> np.ndarray:
@@ -574,17 +629,23 @@ def _batched_expm(a: np.ndarray) -> np.ndarray:
     return out
 
 
-def _batched_foh_response(a: np.ndarray, bmat: np.ndarray, u: np.ndarray, dt: float
+def _batched_foh_response(a: np.ndarray, bmat: np.ndarray, u: np.ndarray, dt: float,
+                          rows: int | None = None,
+                          eig: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
                           ) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`_foh_response` of a batch: states (B, ns, k) and the samples it solved (B,).
+    """:func:`_foh_response` of a batch: states (B, rows, k) and the samples it solved (B,).
 
     The first-order-hold matrices of every sample come from :func:`_batched_expm`; the step
     matrix is diagonalized by a stacked ``numpy.linalg.eig`` and each eigen-coordinate (one of
     each complex pair) runs ``xi_{k+1} = lambda xi_k + d_k`` in a time loop over the batch.
     Samples whose eigenvector matrix is not safely invertible are marked for the per-sample
-    routine.
+    routine. Only the first ``rows`` states (default all) are formed from the eigen-coordinates.
+    ``eig`` is :func:`_stacked_eig` of ``a`` when at hand: the step matrix ``exp(A dt)`` then
+    takes the eigenvectors of ``A`` and the eigenvalues ``exp(lambda dt)`` (equal to rounding)
+    instead of a decomposition of its own.
     """
     b, ns, m = bmat.shape
+    rows = ns if rows is None else int(rows)
     big = np.zeros((b, ns + 2 * m, ns + 2 * m))
     big[:, :ns, :ns] = a * dt
     big[:, :ns, ns:ns + m] = bmat * dt
@@ -593,10 +654,17 @@ def _batched_foh_response(a: np.ndarray, bmat: np.ndarray, u: np.ndarray, dt: fl
     ad = e[:, :ns, :ns]
     g2 = e[:, :ns, ns + m:]
     g1 = e[:, :ns, ns:ns + m] - g2
-    lam, vec = np.linalg.eig(ad)
-    with np.errstate(all="ignore"):
-        cond = np.linalg.cond(vec)
-    good = np.isfinite(cond) & (cond <= 1e8)
+    if eig is None:
+        lam, vec = np.linalg.eig(ad)
+        with np.errstate(all="ignore"):
+            cond = np.linalg.cond(vec)
+        good = np.isfinite(cond) & (cond <= 1e8)
+    else:
+        lam_a, vec, good = eig
+        lam = np.exp(lam_a * dt)
+        # exp keeps a real eigenvalue real and a conjugate pair conjugate; the one kept of a
+        # pair is the one of non-negative imaginary part, as for the step matrix's own
+        lam.imag[lam_a.imag == 0.0] = 0.0
     vec = np.where(good[:, None, None], vec, np.eye(ns))
     lam = np.where(good[:, None], lam, 0.0)
     keep = lam.imag >= 0.0
@@ -606,20 +674,35 @@ def _batched_foh_response(a: np.ndarray, bmat: np.ndarray, u: np.ndarray, dt: fl
     lamk = np.where(kmask, np.take_along_axis(lam, order, axis=1), 0.0)
     vin0 = np.take_along_axis(np.linalg.solve(vec, g1.astype(complex)), order[:, :, None], 1)
     vin1 = np.take_along_axis(np.linalg.solve(vec, g2.astype(complex)), order[:, :, None], 1)
-    drive = (np.matmul(vin0, u[:, :, :-1].astype(complex))
-             + np.matmul(vin1, u[:, :, 1:].astype(complex))) * kmask[:, :, None]  # (B, nk, k-1)
-    drive = np.ascontiguousarray(np.transpose(drive, (2, 0, 1)))
-    xi = np.zeros((b, nk), dtype=complex)
-    hist = np.zeros((u.shape[2], b, nk), dtype=complex)
-    for step in range(u.shape[2] - 1):
-        np.multiply(lamk, xi, out=xi)
-        xi += drive[step]
-        hist[step + 1] = xi
+    k = u.shape[2]
     weight = np.where(lamk.imag > 0.0, 2.0, 1.0) * kmask
-    vw = np.take_along_axis(vec, order[:, None, :], axis=2) * weight[:, None, :]
-    hist = np.transpose(hist, (1, 2, 0))  # (B, nk, k)
-    states = np.matmul(vw.real, hist.real) - np.matmul(vw.imag, hist.imag)
-    return states, good
+    vw = np.take_along_axis(vec[:, :rows, :], order[:, None, :], axis=2) * weight[:, None, :]
+    # Re(vw xi) = [Re vw, -Im vw] . [Re xi, Im xi], the parts interleaved as numpy stores them
+    wri = np.empty((b, rows, nk, 2))
+    wri[..., 0] = vw.real
+    wri[..., 1] = -vw.imag
+    wri = wri.reshape(b, rows, 2 * nk)
+    # the input of a discrete gust ends with the gust's passage: the drive is formed for the
+    # steps up to the last nonzero input only (time-major for the loop; the input is real, so
+    # its real and imaginary parts are two real products)
+    live = np.flatnonzero(np.any(u != 0.0, axis=(0, 1)))
+    n_drive = min(int(live[-1]) + 1, k - 1) if live.size else 0
+    vin = np.concatenate([vin0, vin1], axis=2) * kmask[:, :, None]  # (B, nk, 2m)
+    u2 = np.concatenate([u[:, :, :n_drive], u[:, :, 1:n_drive + 1]], axis=1)  # (B, 2m, n_drive)
+    drive = np.empty((n_drive, b, nk), dtype=complex)
+    drive.real = np.matmul(np.ascontiguousarray(vin.real), u2).transpose(2, 0, 1)
+    drive.imag = np.matmul(np.ascontiguousarray(vin.imag), u2).transpose(2, 0, 1)
+    # the recursion keeps only the current eigen-coordinates; the states are formed step by
+    # step, so no (k, B, nk) history is stored
+    xi = np.zeros((b, nk), dtype=complex)
+    xv = xi.view(float)  # (B, 2 nk), shares memory with xi
+    states = np.zeros((k, b, rows))
+    for step in range(1, k):  # xi_step = lambda xi_{step-1} + drive_{step-1}
+        np.multiply(lamk, xi, out=xi)
+        if step <= n_drive:
+            xi += drive[step - 1]
+        np.einsum("brj,bj->br", wri, xv, out=states[step])
+    return np.ascontiguousarray(states.transpose(1, 2, 0)), good
 
 
 @dataclass(frozen=True)
@@ -662,6 +745,46 @@ def frequency_grid(omega_modes: np.ndarray, omega_max: float, n_base: int = 400,
     return np.sort(np.clip(grid, lo, omega_max))
 
 
+def _grid_peaks(omega: np.ndarray, lam: np.ndarray) -> np.ndarray:
+    """Peak frequencies of each sample's grid (B, w) [rad/s], padded by the largest.
+
+    The distinct values among the natural frequencies ``omega`` (B, n) and the positive
+    imaginary parts (> 1e-9) of the state matrix's eigenvalues ``lam`` (B, ns), ascending, each
+    row padded with its own largest value to the longest row's length ``w``: per row what
+    ``np.pad(np.unique(...), mode="edge")`` gives, for the whole batch at once.
+    """
+    imag = np.where(lam.imag > 1e-9, lam.imag, np.nan)
+    cand = np.sort(np.concatenate([omega, imag], axis=1), axis=1)  # NaN last
+    keep = ~np.isnan(cand)
+    keep[:, 1:] &= cand[:, 1:] != cand[:, :-1]
+    top = np.max(np.where(keep, cand, -np.inf), axis=1)
+    width = int(keep.sum(axis=1).max())
+    return np.sort(np.where(keep, cand, top[:, None]), axis=1)[:, :width]
+
+
+def _frequency_grids(peaks: np.ndarray, omega_max: np.ndarray, omega_min: np.ndarray,
+                     n_base: int = 400, n_peak: int = 80, damping: float = 0.02) -> np.ndarray:
+    """:func:`frequency_grid` of every sample (B, m) [rad/s], the batch in one pass.
+
+    Parameters
+    ----------
+    peaks : ndarray (B, w)
+        Frequencies > 0 to refine around [rad/s], the same number per sample.
+    omega_max, omega_min : ndarray (B,)
+        Last and first grid point of each sample [rad/s].
+    n_base, n_peak, damping
+        As in :func:`frequency_grid`.
+
+    """
+    lo = np.asarray(omega_min, dtype=float)
+    hi = np.asarray(omega_max, dtype=float)
+    base = np.geomspace(lo, hi, n_base, axis=1)
+    spread = 1.0 + np.linspace(-8, 8, n_peak) * max(damping, 0.005)
+    dense = (peaks[:, :, None] * spread).reshape(peaks.shape[0], -1)
+    grid = np.concatenate([base, dense], axis=1)
+    return np.sort(np.clip(grid, lo[:, None], hi[:, None]), axis=1)
+
+
 def psd_gust_response(model: GustModel, *, speed: float | np.ndarray, scale: float | np.ndarray,
                       intensity: float | np.ndarray, stress_coeff: np.ndarray,
                       omega: np.ndarray | None = None,
@@ -699,19 +822,18 @@ def psd_gust_response(model: GustModel, *, speed: float | np.ndarray, scale: flo
     nx = model.n_x
     nq = nx - int(model.rigid_body)
     c = np.broadcast_to(c, (b, c.shape[1], nq))
+    use_batch = b >= BATCHED_MIN if batched is None else batched
+    # one stacked eigen-decomposition serves the grids' peaks and the modal superposition
+    # (numpy's stacked eig gives each matrix the eigenvalues of its own call)
+    eig = _stacked_eig(model) if use_batch else None
     if omega is None:
         # per sample: from well below the spectrum's corner V / (1.339 L), where it is flat,
         # to 20 times the highest mode, dense around each natural and aeroelastic frequency
         # (the same number of peaks for every sample, so the grids stack)
-        peaks = []
-        for s in range(b):
-            lam = np.linalg.eigvals(model.a[s])
-            peaks.append(np.unique(np.concatenate([model.omega[s], lam.imag[lam.imag > 1e-9]])))
-        width = max(pk.size for pk in peaks)
-        grids = np.stack([frequency_grid(np.pad(pk, (0, width - pk.size), mode="edge"),
-                                         max(20.0 * float(pk.max()), 1.0),
-                                         omega_min=1e-3 * float(v[s] / sc[s]))
-                          for s, pk in enumerate(peaks)])
+        lam = eig[0] if eig is not None else np.linalg.eigvals(model.a)
+        peaks = _grid_peaks(model.omega, lam)
+        grids = _frequency_grids(peaks, np.maximum(20.0 * peaks.max(axis=1), 1.0),
+                                 1e-3 * v / sc)
     else:
         grids = np.broadcast_to(np.asarray(omega, dtype=float), (b, np.shape(omega)[-1]))
         if np.any(np.diff(grids, axis=1) < 0) or np.any(grids[:, 0] < 0):
@@ -721,8 +843,8 @@ def psd_gust_response(model: GustModel, *, speed: float | np.ndarray, scale: flo
     hresp = np.zeros((b, c.shape[1], grids.shape[1]), dtype=complex)
     eye = np.eye(ns)
     todo = np.arange(b)
-    if b >= BATCHED_MIN if batched is None else batched:
-        todo = _batched_frequency_response(model, grids, c, hresp)
+    if use_batch:
+        todo = _batched_frequency_response(model, grids, c, hresp, eig=eig)
     for s in todo.tolist():
         om = grids[s]
         # unit gust at the first strip: w_g,p = exp(-i omega tau_p)
@@ -746,7 +868,9 @@ def psd_gust_response(model: GustModel, *, speed: float | np.ndarray, scale: flo
 
 
 def _batched_frequency_response(model: GustModel, grids: np.ndarray, c: np.ndarray,
-                                hresp: np.ndarray) -> np.ndarray:
+                                hresp: np.ndarray,
+                                eig: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+                                ) -> np.ndarray:
     """Stress responses ``H_sigma`` of many samples by modal superposition (fills ``hresp``).
 
     With ``A = V diag(lambda) V^-1`` (stacked ``numpy.linalg.eig``) the state response to the
@@ -754,35 +878,36 @@ def _batched_frequency_response(model: GustModel, grids: np.ndarray, c: np.ndarr
     ``(i omega - A)^-1 B W e = V diag(1 / (i omega - lambda)) V^-1 B W e``, ``e_g =
     exp(-i omega tau_g)``, so ``H_sigma(omega) = sum_j sum_g R_jg e_g / (i omega - lambda_j)``
     with residues ``R = (C V_q)_j (V^-1 B W)_jg``: a few complex operations per frequency
-    instead of a linear solve. Returns the samples left to the per-sample solve (eigenvector
-    matrix not safely invertible).
+    instead of a linear solve. ``eig`` is :func:`_stacked_eig` of the model (computed if not
+    given).
+    Returns the samples left to the per-sample solve (eigenvector matrix not safely
+    invertible).
     """
     b, ns = model.a.shape[0], model.a.shape[1]
     nx, iq = model.n_x, int(model.rigid_body)
-    groups = [_delay_groups(model, s) for s in range(b)]
-    ng = max(d.size for d, _ in groups)
-    tau = np.zeros((b, ng))
-    wts = np.zeros((b, nx, ng))
-    for s, (d, w) in enumerate(groups):
-        tau[s, :d.size] = d
-        wts[s, :, :d.size] = w
-    lam, vec = np.linalg.eig(model.a)
-    with np.errstate(all="ignore"):
-        cond = np.linalg.cond(vec)
-    good = np.isfinite(cond) & (cond <= 1e8)
+    tau, wts = _batched_delay_groups(model)
+    ng = tau.shape[1]
+    lam, vec, good = _stacked_eig(model) if eig is None else eig
     vec = np.where(good[:, None, None], vec, np.eye(ns))
     g = np.linalg.solve(vec, (model.b @ wts).astype(complex))        # (B, ns, G)
     cv = c @ vec[:, iq:nx, :]                                         # (B, S, ns)
     nsp = c.shape[1]
     res = (cv[:, :, :, None] * g[:, None, :, :])                      # (B, S, ns, G)
     res = np.transpose(res, (0, 2, 1, 3)).reshape(b, ns, nsp * ng)
-    inv = 1.0 / (1j * grids[:, :, None] - lam[:, None, :])            # (B, m, ns)
-    part = np.matmul(inv, res).reshape(b, grids.shape[1], nsp, ng)    # (B, m, S, G)
-    if ng == 1 and not np.any(tau):
-        h = part[:, :, :, 0]
-    else:
-        phase = np.exp(-1j * grids[:, :, None] * tau[:, None, :])     # (B, m, G)
-        h = np.einsum("bmsg,bmg->bms", part, phase)
+    m = grids.shape[1]
+    delayed = ng > 1 or bool(np.any(tau))
+    h = np.empty((b, m, nsp), dtype=complex)
+    # blocks of samples keep the (block, m, ns) work arrays small; einsum rather than a stacked
+    # matmul, whose per-matrix BLAS calls of these small shapes are slow and thread-bound
+    for lo in range(0, b, _FREQ_BLOCK):
+        sl = slice(lo, min(lo + _FREQ_BLOCK, b))
+        inv = 1.0 / (1j * grids[sl, :, None] - lam[sl, None, :])          # (b', m, ns)
+        part = np.einsum("bmj,bjr->bmr", inv, res[sl]).reshape(-1, m, nsp, ng)
+        if delayed:
+            phase = np.exp(-1j * grids[sl, :, None] * tau[sl, None, :])   # (b', m, G)
+            h[sl] = np.einsum("bmsg,bmg->bms", part, phase)
+        else:
+            h[sl] = part[:, :, :, 0]
     hresp[good] = np.transpose(h, (0, 2, 1))[good]
     return np.flatnonzero(~good)
 

@@ -12,6 +12,7 @@ from fuzzywing.analysis.gust import (
     gust_model,
     isa,
     lift_slope,
+    one_minus_cosine_gust,
     psd_gust_response,
     quasi_static_gust_load,
     spectral_rms,
@@ -378,3 +379,112 @@ def test_kernel_gust_maximum_without_the_history_equals_the_history_maximum():
     np.testing.assert_allclose(lean.max_stress, full.stress.max(axis=1), rtol=1e-13)
     res = analyze(prob, analyses=["gust"], options={"gust_modes": 3})
     np.testing.assert_allclose(res["stress_gust_discrete"], full.max_stress, rtol=1e-12)
+
+
+def _random_gust_model(b: int, seed: int):
+    """A small clamped two-mode gust model of ``b`` samples with distinct data per sample."""
+    rng = np.random.default_rng(seed)
+    pts = 6
+    rho, a = isa(ALT)
+    return gust_model(density=rho, speed=SPEED * (1 + 0.05 * rng.uniform(-1, 1, b)),
+                      mach=SPEED / a, area=rng.uniform(0.5, 1.5, (b, pts)),
+                      x=rng.uniform(0, 2, (b, pts)), y=rng.uniform(0, 5, (b, pts)),
+                      w_shapes=rng.normal(size=(b, pts, 2)) * 0.1,
+                      wx_shapes=rng.normal(size=(b, pts, 2)) * 0.01,
+                      omega=np.array([20.0, 70.0]) * (1 + 0.1 * rng.uniform(-1, 1, (b, 1))),
+                      chord=2.0, mass=500.0 * (1 + 0.1 * rng.uniform(-1, 1, b)),
+                      coupling=rng.uniform(0.5, 1.0, (b, 2)))
+
+
+def test_batched_delay_groups_equal_the_per_sample_groups():
+    # repeated delays (points of one strip) and a different number of groups per sample: the
+    # padded batch arrays hold each sample's distinct delays and summed weights, in the same
+    # summation order (bit for bit)
+    import dataclasses
+
+    from fuzzywing.analysis.gust import _batched_delay_groups, _delay_groups
+
+    gm = _random_gust_model(4, 11)
+    delay = np.array([[0.0, 0.0, 0.01, 0.01, 0.01, 0.03],
+                      [0.02, 0.0, 0.02, 0.0, 0.02, 0.0],
+                      [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+                      [0.05, 0.04, 0.03, 0.02, 0.01, 0.0]])
+    gm = dataclasses.replace(gm, delay=delay)
+    tau, wts = _batched_delay_groups(gm)
+    assert tau.shape == (4, 6) and wts.shape == (4, gm.n_x, 6)
+    for s in range(4):
+        d, w = _delay_groups(gm, s)
+        np.testing.assert_array_equal(tau[s, :d.size], d)
+        np.testing.assert_array_equal(wts[s, :, :d.size], w)
+        assert not np.any(tau[s, d.size:]) and not np.any(wts[s, :, d.size:])
+
+
+def test_batched_frequency_grids_equal_the_per_sample_grid():
+    # the vectorized peaks (distinct natural and aeroelastic frequencies, padded by the largest)
+    # and grids against np.unique + np.pad + frequency_grid per sample
+    from fuzzywing.analysis.gust import _frequency_grids, _grid_peaks, frequency_grid
+
+    rng = np.random.default_rng(12)
+    b = 5
+    omega = rng.uniform(5, 50, (b, 2))
+    omega[1, 1] = omega[1, 0]  # a repeated natural frequency
+    pair = rng.uniform(-2, -0.1, (b, 2)) + 1j * rng.uniform(1, 80, (b, 2))
+    lam = np.concatenate([pair, pair.conj(), rng.uniform(-30, -1, (b, 3)) + 0j], axis=1)
+    lam[2, 0] = lam[2, 2] = -1.0 + 1j * omega[2, 0]  # an imaginary part equal to a mode
+    lam[2, 2] = lam[2, 0].conjugate()
+    lam[3, 1] = lam[3, 3] = -0.5 + 0j  # a pair turned real: fewer peaks in this sample
+    peaks = _grid_peaks(omega, lam)
+    lo = rng.uniform(1e-3, 1e-2, b)
+    hi = np.maximum(20.0 * peaks.max(axis=1), 1.0)
+    grids = _frequency_grids(peaks, hi, lo)
+    rows = [np.unique(np.concatenate([omega[s], lam[s].imag[lam[s].imag > 1e-9]]))
+            for s in range(b)]
+    width = max(r.size for r in rows)
+    assert peaks.shape == (b, width) and rows[3].size < width
+    for s, r in enumerate(rows):
+        np.testing.assert_array_equal(peaks[s], np.pad(r, (0, width - r.size), mode="edge"))
+        np.testing.assert_array_equal(grids[s], frequency_grid(peaks[s], hi[s], omega_min=lo[s]))
+
+
+def test_leading_edge_delay_of_a_batch_with_two_layouts():
+    # samples of one batch may have different point layouts: each sample's delays are those of
+    # its own layout and speed
+    from fuzzywing.analysis.gust import _leading_edge_delay
+
+    rng = np.random.default_rng(13)
+    x1, y1 = rng.uniform(0, 2, 12), np.repeat(np.arange(4.0), 3)
+    x2, y2 = rng.uniform(0, 3, 12), np.repeat(np.arange(3.0), 4)
+    x = np.stack([x1, x2, x1, x2])
+    y = np.stack([y1, y2, y1, y2])
+    v = np.array([150.0, 160.0, 170.0, 150.0])
+    out = _leading_edge_delay(x, y, v)
+    for s in range(4):
+        np.testing.assert_array_equal(out[s], _leading_edge_delay(x[s:s + 1], y[s:s + 1],
+                                                                  v[s:s + 1])[0])
+    assert np.ptp(out[0]) > 0 and np.ptp(out[1]) > 0
+    np.testing.assert_allclose(out[1] * 160.0, out[3] * 150.0, rtol=1e-15)  # same layout
+
+
+def test_batched_hold_response_from_the_state_eigenvectors_matches_its_own_decomposition():
+    # the step matrix exp(A dt) diagonalized through A's eigenvectors and exp(lambda dt)
+    # against the decomposition of exp(A dt) itself, and the leading rows alone against all
+    from fuzzywing.analysis.gust import _batched_delay_groups, _batched_foh_response, _stacked_eig
+
+    gm = _random_gust_model(6, 14)
+    tau, wts = _batched_delay_groups(gm)
+    t = np.linspace(0.0, 0.5, 301)
+    wg = one_minus_cosine_gust(SPEED * (t[None, None, :] - tau[:, :, None]), 3.0, 20.0)
+    u = np.matmul(wts, wg)
+    dt = t[1] - t[0]
+    own, good_own = _batched_foh_response(gm.a, gm.b, u, dt)
+    shared, good = _batched_foh_response(gm.a, gm.b, u, dt, rows=gm.n_x, eig=_stacked_eig(gm))
+    assert good.all() and good_own.all() and shared.shape == (6, gm.n_x, t.size)
+    scale = np.abs(own[:, :gm.n_x]).max(axis=2, keepdims=True)
+    assert np.all(scale > 0)
+    assert np.all(np.abs(shared - own[:, :gm.n_x]) <= 1e-10 * scale)
+    # and the per-sample routine (lfilter on the eigen-coordinates)
+    from fuzzywing.analysis.gust import _foh_response
+
+    for s in range(6):
+        ref = _foh_response(gm.a[s], gm.b[s], u[s], dt)[:gm.n_x]
+        assert np.all(np.abs(shared[s] - ref) <= 1e-10 * scale[s])
