@@ -513,6 +513,128 @@ class _Batch:
         return y
 
 
+class _StepOperator:
+    """Classical RK4 steps of fixed length ``h`` for ``y' = A y + g f(delta)``, precomputed.
+
+    The right-hand side is linear but for the scalar tire force ``f = alpha delta^beta`` of
+    the compression ``delta = c(t) - w . y`` (``c(t) = cos(theta) (V_v t - a_0 t^2 / 2)``,
+    ``w`` the gear point's row times ``cos(theta)``). Each stage state of one RK4 step is
+    therefore a linear map of the step's start ``y`` and the earlier stages' forces
+    ``f_1 .. f_{i-1}``: with these maps formed once per sample (the stage formulas of
+    :meth:`_Batch.rk4` applied to a basis), a step is one product ``R y`` giving the end
+    state's linear part and the four stages' ``w . Y_i``, four scalar force evaluations, and
+    ``y_1 = M y + U f``. That is the same polynomial in ``h A`` as :meth:`_Batch.rk4` (equal to
+    rounding) in a fraction of its array operations, which for batches of tens to hundreds of
+    samples are what the time goes into.
+
+    The tire coefficient ``alpha`` (0 for a sample in the air) is folded into the force
+    columns, so the stage forces are carried as ``delta^beta``; :meth:`set_contact` updates the
+    samples whose contact state changes.
+
+    Attributes
+    ----------
+    rows : ndarray (ns, ns + 5, B)
+        ``R = [M; w Y_1; w Y_2; w Y_3; w Y_4; w_v]`` on ``y``, column-major over ``y``:
+        ``M`` the end state's linear part, ``w Y_i`` the stage compressions' linear parts,
+        ``w_v`` the compression rate's.
+    forces : ndarray (ns, 4, B)
+        ``alpha U``: the end state per unit ``delta_i^beta`` of each stage (0 in the air).
+    coupling : list of ndarray
+        ``alpha w Y_i`` per unit ``delta_j^beta`` of the earlier stages, (i - 1, B) for stages
+        i = 2, 3, 4 [m].
+
+    """
+
+    #: Stage times as fractions of the step.
+    NODES = (0.0, 0.5, 0.5, 1.0)
+
+    def __init__(self, eq: _Batch, h: np.ndarray, contact: np.ndarray) -> None:
+        amat, gvec, bvec, cos_t = eq.amat, eq.gvec, eq.bvec, eq.cos_t
+        self.eq, self.h = eq, h
+        b, ns, _ = amat.shape
+        n1 = bvec.shape[1]
+        hc = h[:, None, None]
+        y1 = np.zeros((b, ns, ns + 4))
+        y1[:, :, :ns] = np.eye(ns)
+
+        def slope(y: np.ndarray, i: int) -> np.ndarray:  # K_i = A Y_i + g e_{f_i}
+            k = np.matmul(amat, y)
+            k[:, :, ns + i] += gvec
+            return k
+
+        k1 = slope(y1, 0)
+        y2 = y1 + 0.5 * hc * k1
+        k2 = slope(y2, 1)
+        y3 = y1 + 0.5 * hc * k2
+        k3 = slope(y3, 2)
+        y4 = y1 + hc * k3
+        k4 = slope(y4, 3)
+        end = y1 + hc / 6.0 * (k1 + 2.0 * (k2 + k3) + k4)
+        w = np.zeros((b, ns))
+        w[:, :n1] = bvec * cos_t[:, None]
+        wv = np.zeros((b, ns))
+        wv[:, n1:] = bvec * cos_t[:, None]
+        stage = [np.einsum("bi,bij->bj", w, yi) for yi in (y1, y2, y3, y4)]  # (B, ns + 4)
+        rows = np.concatenate([end[:, :, :ns]] + [st[:, None, :ns] for st in stage]
+                              + [wv[:, None, :]], axis=1)  # (B, ns + 5, ns)
+        # component-major: the products below are a multiply and a sum over the few columns
+        # with the batch contiguous, far cheaper than a stacked matmul or einsum of these sizes
+        self.rows = np.ascontiguousarray(np.transpose(rows, (2, 1, 0)))  # (ns, ns + 5, B)
+        self._unit_forces = np.ascontiguousarray(np.transpose(end[:, :, ns:], (1, 2, 0)))
+        self._unit_coupling = [np.ascontiguousarray(stage[i][:, ns:ns + i].T) for i in (1, 2, 3)]
+        self.alpha = eq.alpha
+        self.forces = np.empty_like(self._unit_forces)  # (ns, 4, B)
+        self.coupling = [np.empty_like(c) for c in self._unit_coupling]
+        self.ns = ns
+        self._work = np.empty(b)
+        self.set_contact(np.arange(b), contact)
+
+    def set_contact(self, idx: np.ndarray, contact: np.ndarray) -> None:
+        """Set the contact state of samples ``idx`` (``contact`` for the whole batch)."""
+        gain = np.where(contact[idx], self.alpha[idx], 0.0)
+        self.forces[:, :, idx] = self._unit_forces[:, :, idx] * gain
+        for c, unit in zip(self.coupling, self._unit_coupling, strict=True):
+            c[:, idx] = unit[:, idx] * gain
+
+    def offsets(self, first: int, count: int) -> np.ndarray:
+        """Stage compressions' time terms and the rate's of steps ``first .. first+count-1``.
+
+        Returns ``c(t_i)`` at the four stages [m] and ``cos(theta) (V_v - a_0 t)`` at the
+        step's start [m/s] (step ``k`` begins at ``k h``), shape (count, 5, B).
+        """
+        eq, h = self.eq, self.h
+        steps = np.arange(first, first + count, dtype=float)
+        ts = (steps[:, None, None] + np.array(self.NODES)[None, :, None]) * h  # (c, 4, B)
+        out = np.empty((count, 5, h.size))
+        out[:, :4] = eq.cos_t * (eq.vv * ts - 0.5 * eq.a0 * ts * ts)
+        out[:, 4] = eq.cos_t * (eq.vv - eq.a0 * (steps[:, None] * h))
+        return out
+
+    def project(self, y: np.ndarray) -> np.ndarray:
+        """``R y`` (ns + 5, B) of states ``y`` (ns, B).
+
+        The end state's linear part, the four stage compressions' and the compression rate's.
+        """
+        return np.add.reduce(self.rows * y[:, None, :], axis=0)
+
+    def step(self, z: np.ndarray, delta: np.ndarray, beta: np.ndarray,
+             p: np.ndarray) -> np.ndarray:
+        """End state (ns, B) of the step from ``z = R y`` and the stage offsets ``delta``.
+
+        ``delta`` (>= 4, B) holds ``c(t_i) - w Y_i(y)`` in its first rows (the stage
+        compressions without the forces' share) and ``p`` (4, B) is a work array for the
+        stages' ``delta_i^beta``.
+        """
+        mx, pw, red = np.maximum, np.power, np.add.reduce
+        s2, s3, s4 = self.coupling
+        w = self._work
+        pw(mx(delta[0], 0.0, out=w), beta, out=p[0])
+        pw(mx(delta[1] - s2[0] * p[0], 0.0, out=w), beta, out=p[1])
+        pw(mx(delta[2] - red(s3 * p[:2], axis=0), 0.0, out=w), beta, out=p[2])
+        pw(mx(delta[3] - red(s4 * p[:3], axis=0), 0.0, out=w), beta, out=p[3])
+        return z[:self.ns] + red(self.forces * p, axis=1)
+
+
 def _integrate_batched(mg: np.ndarray, om: np.ndarray, zeta: np.ndarray, bvec: np.ndarray,
                        alpha: np.ndarray, beta: np.ndarray, vv: np.ndarray, a0: np.ndarray,
                        cos_t: np.ndarray, duration: np.ndarray, k_out: int
@@ -527,7 +649,10 @@ def _integrate_batched(mg: np.ndarray, om: np.ndarray, zeta: np.ndarray, bvec: n
     touches it again is redone in two parts meeting at the crossing (the root of the cubic
     Hermite interpolant of the compression through the trial step), so that, as in the
     reference, no step straddles the kink of the tire law. The peak compression of a step whose
-    compression rate turns from positive to negative is the maximum of that interpolant.
+    compression rate turns from positive to negative is the maximum of that interpolant. The
+    steps clear of a kink are :class:`_StepOperator`'s (the RK4 step as precomputed linear maps,
+    the states kept component-major); the first step and the parts of a switching step are
+    :meth:`_Batch.rk4_fine`'s.
 
     Returns the output times (B, k), coordinates (B, n+1, k), compressions (B, k), the peak
     compressions (B,) and the number of right-hand-side evaluations (per sample, summed).
@@ -562,57 +687,83 @@ def _integrate_batched(mg: np.ndarray, om: np.ndarray, zeta: np.ndarray, bvec: n
     t_out = np.linspace(0.0, 1.0, k_out)[None, :] * duration[:, None]
     x_out = np.zeros((b, n1, k_out))
     d_out = np.zeros((b, k_out))
-    y = np.zeros((b, 2 * n1))
+    ns = 2 * n1
+    y = np.zeros((ns, b))  # states component-major, as the step operator takes them
     contact = np.ones(b, dtype=bool)  # delta = 0 and growing at touchdown
+    op = _StepOperator(eq, h, contact)
+    sign = np.where(contact, 1.0, -1.0)  # a switch is sign * delta turning negative
     t = np.zeros(b)
     d0 = np.zeros(b)
-    m0 = eq.compression_rate(t, y)
+    m0 = eq.compression_rate(t, y.T)
     dmax = np.zeros(b)
     nfev = 0
+    fwork = np.empty((4, b))
+    block = 16  # steps per block of stage offsets (small work arrays)
+
+    z = op.project(y)
+    off = np.zeros((5, b))  # c(t) - (R y)[ns:] at the step's start (set for k >= 1)
+    rising = m0 > 0.0
+    x_hist = np.zeros((k_out, n1, b))  # outputs batch-last, transposed at the end
+    d_hist = np.zeros((k_out, b))
     for k in range(n_steps):
+        if k % block == 0:
+            cst = op.offsets(k, min(block, n_steps - k) + 1)
         if k == 0:  # touchdown: the kink at the start of the first step
-            y1 = eq.rk4_fine(t, y, h, contact)
+            y1 = np.ascontiguousarray(eq.rk4_fine(t, y.T, h, contact).T)
             nfev += 4 * _KINK_SUBSTEPS * b
         else:
-            y1 = eq.rk4(t, y, h, contact)
+            y1 = op.step(z, off, beta, fwork)
             nfev += 4 * b
-        t1 = (k + 1) * h
-        d1 = eq.compression(t1, y1)
-        switch = np.where(contact, d1 < 0.0, d1 > 0.0)
-        if np.any(switch):
+        z1 = op.project(y1)
+        off1 = cst[k % block + 1] - z1[ns:]
+        d1 = off1[0]
+        signed = sign * d1
+        switch = None
+        if signed.min() < 0.0:
+            switch = signed < 0.0
             idx = np.flatnonzero(switch)
             part = eq.sub(idx)
             # crossing of the trial step (Hermite through its ends), then the two parts
-            coef = _hermite(d0[idx], m0[idx], d1[idx], part.compression_rate(t1[idx], y1[idx]),
-                            h[idx])
-            sign = np.where(contact[idx], 1.0, -1.0)
+            coef = _hermite(d0[idx], m0[idx], d1[idx], off1[4, idx], h[idx])
+            side = np.where(contact[idx], 1.0, -1.0)
 
-            def gap(s: np.ndarray, coef: tuple = coef, sign: np.ndarray = sign) -> np.ndarray:
+            def gap(s: np.ndarray, coef: tuple = coef, side: np.ndarray = side) -> np.ndarray:
                 a3, a2, a1, a0_ = coef
-                return sign * (((a3 * s + a2) * s + a1) * s + a0_)
+                return side * (((a3 * s + a2) * s + a1) * s + a0_)
 
             frac = _bisect(gap, idx.size)
+            t = k * h
             ha = frac * h[idx]
-            ya = part.rk4_fine(t[idx], y[idx], ha, contact[idx])
+            ya = part.rk4_fine(t[idx], y[:, idx].T, ha, contact[idx])
             contact[idx] = ~contact[idx]
-            y1[idx] = part.rk4_fine(t[idx] + ha, ya, h[idx] - ha, contact[idx])
+            op.set_contact(idx, contact)
+            sign[idx] = -sign[idx]
+            y1[:, idx] = part.rk4_fine(t[idx] + ha, ya, h[idx] - ha, contact[idx]).T
             nfev += 8 * _KINK_SUBSTEPS * idx.size
-            d1[idx] = part.compression(t1[idx], y1[idx])
+            z1 = op.project(y1)
+            off1 = cst[k % block + 1] - z1[ns:]
+            d1 = off1[0]
             dmax[idx] = np.maximum(dmax[idx], part.compression(t[idx] + ha, ya))
-        m1 = eq.compression_rate(t1, y1)
-        peak = contact & ~switch & (m0 > 0.0) & (m1 <= 0.0)
-        if np.any(peak):
+        m1 = off1[4]
+        # a peak of the compression inside the step: its rate turns from positive to
+        # non-positive in contact (not across a switch: the tire left the ground there)
+        rising1 = m1 > 0.0
+        peak = rising > rising1
+        if peak.any():
+            peak &= contact if switch is None else contact & ~switch
             idx = np.flatnonzero(peak)
             a3, a2, a1, a0_ = _hermite(d0[idx], m0[idx], d1[idx], m1[idx], h[idx])
             frac = _bisect(lambda s, a3=a3, a2=a2, a1=a1: (3.0 * a3 * s + 2.0 * a2) * s + a1,
                            idx.size)
             dmax[idx] = np.maximum(dmax[idx], ((a3 * frac + a2) * frac + a1) * frac + a0_)
         np.maximum(dmax, d1, out=dmax)
-        y, t, d0, m0 = y1, t1, d1, m1
+        y, d0, m0, z, off, rising = y1, d1, m1, z1, off1, rising1
         if (k + 1) % m_sub == 0:
             j = (k + 1) // m_sub
-            x_out[:, :, j] = y[:, :n1]
-            d_out[:, j] = d1
+            x_hist[j] = y[:n1]
+            d_hist[j] = d1
+    x_out[:] = np.transpose(x_hist, (2, 1, 0))
+    d_out[:] = d_hist.T
     return t_out, x_out, d_out, dmax, nfev
 
 

@@ -265,3 +265,60 @@ def test_batched_path_on_rigid_masses_bounces_and_meets_the_energy_balance():
         lambda **k: landing_response(lift_factor=lf, stress=None, **{**kw, **k}))
     contacts = np.diff((tight.tire_force > 0).astype(int), axis=1)
     assert np.all((contacts > 0).sum(axis=1) >= 1)  # a second touchdown on every sample
+
+
+@pytest.mark.parametrize("n_modes", [1, 3])
+def test_precomputed_rk4_step_equals_the_stagewise_step(n_modes):
+    # the batched path's step operator (stage states as linear maps of the step's start and of
+    # the earlier stage forces) against the stage-by-stage RK4 of the same equations, for
+    # samples on the tire, in the air, and on the tire with a stage leaving it
+    from fuzzywing.analysis._dynamics import rigid_modal_mass
+    from fuzzywing.analysis.landing import _Batch, _StepOperator
+
+    rng = np.random.default_rng(21)
+    b, n1 = 6, n_modes + 1
+    cp = rng.uniform(0.5, 2.0, (b, n_modes))
+    mg = rigid_modal_mass(rng.uniform(3000.0, 5000.0, b), cp)
+    minv = np.linalg.inv(mg)
+    om = rng.uniform(10.0, 60.0, (b, n_modes))
+    amat = np.zeros((b, 2 * n1, 2 * n1))
+    amat[:, :n1, n1:] = np.eye(n1)
+    amat[:, n1:, 1:n1] = -minv[:, :, 1:] * om[:, None, :] ** 2
+    amat[:, n1:, n1 + 1:] = -minv[:, :, 1:] * (0.04 * om)[:, None, :]  # 2 % damping
+    bvec = np.concatenate([np.ones((b, 1)), rng.normal(size=(b, n_modes)) * 0.01], axis=1)
+    cos_t = np.cos(rng.uniform(0.0, 0.2, b))
+    gvec = np.zeros((b, 2 * n1))
+    gvec[:, n1:] = np.einsum("bij,bj->bi", minv, bvec) * cos_t[:, None]
+    alpha, beta = TIRE_EX1
+    eq = _Batch(amat, gvec, bvec, np.full(b, alpha), np.full(b, beta), np.full(b, SINK_EX1),
+                np.full(b, -2.0), cos_t)
+    h = np.full(b, 2e-4) * rng.uniform(0.5, 1.5, b)
+    contact = np.array([True, True, False, False, True, True])
+    k = 40  # the step's index: it begins at t = k h
+    t = k * h
+    y = np.zeros((b, 2 * n1))
+    y[:, 0] = rng.uniform(0.0, 0.8, b) * (SINK_EX1 * t)  # heave short of the free descent
+    y[:, n1] = -rng.uniform(0.5, 1.5, b) * SINK_EX1      # heave rate about the sink rate
+    y[:, 1:n1] = rng.normal(size=(b, n_modes)) * 1e-3
+    y[5, 0] = SINK_EX1 * t[5] + 1e-6                      # on the tire, lifting off in-step
+    y[5, n1] = 2.0 * SINK_EX1
+    ref = eq.rk4(t, y, h, contact)
+    op = _StepOperator(eq, h, contact)
+    z = op.project(np.ascontiguousarray(y.T))
+    ns = 2 * n1
+    off = op.offsets(k, 1)[0] - z[ns:]
+    new = op.step(z, off, eq.beta, np.empty((4, b))).T
+    scale = np.abs(y).max(axis=1, keepdims=True)
+    assert np.abs(new - ref).max() <= 1e-12 * scale.max()
+    assert np.all(np.abs(new - ref) <= 1e-12 * scale)
+    # the offsets' last row and the projection's last row give the compression rate
+    np.testing.assert_allclose(off[4], eq.compression_rate(t, y), rtol=1e-12,
+                               atol=1e-12 * SINK_EX1)
+    # switching contact states through the operator: the air step is the linear one
+    op.set_contact(np.array([0, 2]), ~contact)
+    flipped = contact.copy()
+    flipped[[0, 2]] = ~contact[[0, 2]]
+    ref2 = eq.rk4(t, y, h, flipped)
+    new2 = op.step(z, off, eq.beta, np.empty((4, b))).T
+    assert np.all(np.abs(new2 - ref2) <= 1e-12 * scale)
+    assert not np.allclose(ref2[0], ref[0], rtol=1e-6)  # the force did act on sample 0
