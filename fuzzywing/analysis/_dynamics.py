@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -213,9 +214,29 @@ class ModalBasis:
         """Mode values at span station ``y`` [m] (B, n) [m per unit modal coordinate]."""
         return np.einsum("bd,bdn->bn", self.model.station_vector(y), self.shapes)
 
+    @cached_property
+    def stress_components(self) -> np.ndarray | None:
+        """Linear stress components of each mode (B, C, n) [Pa per unit modal coordinate].
+
+        From the structural model's ``stress_components`` (the finite-element wing's stresses
+        at its C recovery points), or ``None`` for a model without them. Formed once per
+        basis: the components of a modal history are then the small product with ``q``.
+        """
+        if not (hasattr(self.model, "stress_components")
+                and hasattr(self.model, "stress_of_components")):
+            return None
+        return np.asarray(self.model.stress_components(self.shapes), dtype=float)
+
     def stress(self, q: np.ndarray) -> np.ndarray:
-        """Stress magnitude (B, k) [Pa] of modal histories ``q`` (B, n, k)."""
-        return np.asarray(self.model.stress(np.einsum("bdn,bnk->bdk", self.shapes, q)))
+        """Stress magnitude (B, k) [Pa] of modal histories ``q`` (B, n, k).
+
+        With :attr:`stress_components` the components of every time are ``C_modes q`` and
+        only the magnitude is formed per time; otherwise the model's stress of ``Phi q``.
+        """
+        comp = self.stress_components
+        if comp is None:
+            return np.asarray(self.model.stress(np.einsum("bdn,bnk->bdk", self.shapes, q)))
+        return np.asarray(self.model.stress_of_components(np.matmul(comp, q)))
 
     def displacement(self, r: np.ndarray, q: np.ndarray) -> np.ndarray:
         """``r @ Phi q`` for a selector ``r`` (B, n_dof): (B, k) [m]."""

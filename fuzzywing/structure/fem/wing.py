@@ -335,29 +335,62 @@ class FEWing(StructuralModel):
 
     # -- responses --
 
-    def element_stresses(self, u: np.ndarray) -> dict[str, np.ndarray]:
-        """Largest principal-stress magnitude of every element [Pa], each (B, n_e, k).
+    def stress_components(self, u: np.ndarray) -> np.ndarray:
+        """Linear stress components of displacements ``u`` (B, n_dof, k): (B, C, k) [Pa].
 
-        Keys: ``"triangles"``, ``"webs"`` (the shear stress), ``"bars"`` (caps then posts).
+        The rows are, in blocks, ``sigma_x``, ``sigma_y`` and ``tau_xy`` of every cover
+        triangle, the shear stress of every web, and the axial stress of every bar (caps then
+        posts). They are linear in ``u``, so the components of a modal superposition are the
+        same superposition of the modes' components; :meth:`stress_of_components` gives the
+        stress magnitude of :meth:`stress` from them.
         """
         u = np.asarray(u, dtype=float)
         A = self.assembly
         B, _, k = u.shape
         eps = self._apply(A.strain_cst, u).reshape(B, -1, 3, k)
+        nt = eps.shape[1]
+        web = self._apply(A.strain_web, u)
+        bar = self._apply(A.strain_bar, u)
+        out = np.empty((B, 3 * nt + web.shape[1] + bar.shape[1], k))
         E = self.E[:, None, None]
         nu = self.nu[:, None, None]
         f = E / (1.0 - nu**2)
-        sx = f * (eps[:, :, 0] + nu * eps[:, :, 1])
-        sy = f * (nu * eps[:, :, 0] + eps[:, :, 1])
-        txy = f * 0.5 * (1.0 - nu) * eps[:, :, 2]
-        return {"triangles": principal_max(sx, sy, txy),
-                "webs": np.abs(self.G[:, None, None] * self._apply(A.strain_web, u)),
-                "bars": np.abs(E * self._apply(A.strain_bar, u))}
+        out[:, :nt] = f * (eps[:, :, 0] + nu * eps[:, :, 1])
+        out[:, nt:2 * nt] = f * (nu * eps[:, :, 0] + eps[:, :, 1])
+        out[:, 2 * nt:3 * nt] = f * 0.5 * (1.0 - nu) * eps[:, :, 2]
+        out[:, 3 * nt:3 * nt + web.shape[1]] = self.G[:, None, None] * web
+        out[:, 3 * nt + web.shape[1]:] = E * bar
+        return out
+
+    def _component_blocks(self) -> tuple[int, int]:
+        """Numbers of cover triangles and webs, the block sizes of the stress components."""
+        A = self.assembly
+        return A.strain_cst.shape[0] // 3, A.strain_web.shape[0]
+
+    def _element_stresses_of(self, c: np.ndarray) -> dict[str, np.ndarray]:
+        nt, nw = self._component_blocks()
+        return {"triangles": principal_max(c[:, :nt], c[:, nt:2 * nt], c[:, 2 * nt:3 * nt]),
+                "webs": np.abs(c[:, 3 * nt:3 * nt + nw]),
+                "bars": np.abs(c[:, 3 * nt + nw:])}
+
+    def stress_of_components(self, c: np.ndarray) -> np.ndarray:
+        """Largest principal-stress magnitude (B, k) [Pa] of stress components (B, C, k).
+
+        ``c`` as :meth:`stress_components` returns them.
+        """
+        s = self._element_stresses_of(np.asarray(c, dtype=float))
+        return np.max(np.stack([v.max(axis=1) for v in s.values()]), axis=0)
+
+    def element_stresses(self, u: np.ndarray) -> dict[str, np.ndarray]:
+        """Largest principal-stress magnitude of every element [Pa], each (B, n_e, k).
+
+        Keys: ``"triangles"``, ``"webs"`` (the shear stress), ``"bars"`` (caps then posts).
+        """
+        return self._element_stresses_of(self.stress_components(u))
 
     def stress(self, u: np.ndarray) -> np.ndarray:
         """Largest principal-stress magnitude over every element, (B, k) [Pa]."""
-        s = self.element_stresses(u)
-        return np.max(np.concatenate([v for v in s.values()], axis=1), axis=1)
+        return self.stress_of_components(self.stress_components(u))
 
     def point_vector(self, x: float, y: float) -> np.ndarray:
         """Selector (B, n_dof) of the vertical displacement at plan point ``(x, y)`` [m]."""

@@ -339,3 +339,66 @@ def test_example2_file_sets_the_common_flutter_and_trim_options(tmp_path):
     path.write_text(text.replace("\n[options]\n", "\n[options]\nbeam_elements = 8\n", 1))
     with pytest.raises(ProblemFileError, match="beam_elements"):
         fuzzywing.load_problem(path)
+
+
+def test_stress_components_reproduce_the_element_stresses_from_the_strains(example2):
+    # reference: the plane-stress law on the strain operators written out here (CST strains
+    # -> sigma_x, sigma_y, tau_xy -> largest principal magnitude; web shear G gamma; bar E eps)
+    from fuzzywing.structure.fem.elements import principal_max
+
+    x0 = example2.design.x0
+    p = example2.nominal()
+    E = p["material.youngs_modulus"] * np.array([1.0, 1.04])
+    wing = build_model(example2, np.stack([x0, 1.1 * x0]), {**p, "material.youngs_modulus": E})
+    rng = np.random.default_rng(31)
+    u = wing.static_solve(rng.normal(size=(2, wing.n_dof, 3)))
+    A = wing.assembly
+    comp = wing.stress_components(u)
+    nt, nw, nb = A.strain_cst.shape[0] // 3, A.strain_web.shape[0], A.strain_bar.shape[0]
+    assert comp.shape == (2, 3 * nt + nw + nb, 3)
+    for b in range(2):
+        eps = (A.strain_cst @ u[b]).reshape(nt, 3, 3)
+        nu = wing.nu[b]
+        f = wing.E[b] / (1 - nu**2)
+        sx = f * (eps[:, 0] + nu * eps[:, 1])
+        sy = f * (nu * eps[:, 0] + eps[:, 1])
+        txy = f * 0.5 * (1 - nu) * eps[:, 2]
+        tri = principal_max(sx, sy, txy)
+        web = np.abs(wing.G[b] * (A.strain_web @ u[b]))
+        bar = np.abs(wing.E[b] * (A.strain_bar @ u[b]))
+        scale = max(tri.max(), web.max(), bar.max())
+        got = wing.element_stresses(u)
+        for name, ref in (("triangles", tri), ("webs", web), ("bars", bar)):
+            np.testing.assert_allclose(got[name][b], ref, rtol=0, atol=1e-13 * scale)
+        np.testing.assert_allclose(wing.stress(u)[b], np.max(np.concatenate([tri, web, bar]),
+                                                             axis=0), rtol=1e-13)
+    # the magnitude is a function of the components alone
+    np.testing.assert_array_equal(wing.stress_of_components(comp), wing.stress(u))
+
+
+def test_modal_stress_from_precomputed_components_equals_the_stress_of_the_displacement(
+        example2):
+    # the load cases' modal stress recovery: the modes' stress components formed once, then
+    # C q per time, against the wing's stress of the superposed displacement Phi q
+    from fuzzywing.analysis._dynamics import modal_basis, stress_history
+
+    p = example2.nominal()
+    E = p["material.youngs_modulus"] * np.array([1.0, 0.97])
+    wing = build_model(example2, np.stack([example2.design.x0] * 2),
+                       {**p, "material.youngs_modulus": E})
+    basis = modal_basis(wing, 3)
+    assert basis.stress_components is not None
+    assert basis.stress_components.shape[::2] == (2, 3)
+    q = np.random.default_rng(32).normal(size=(2, 3, 40)) * 1e-2
+    ref = wing.stress(np.einsum("bdn,bnk->bdk", basis.shapes, q))
+    new = basis.stress(q)
+    np.testing.assert_allclose(new, ref, rtol=1e-12)
+    np.testing.assert_allclose(stress_history(basis.stress, q), ref, rtol=1e-12)
+    # a model without stress components (the beam) keeps the displacement path
+    beam_prob = fuzzywing.load_problem("example1")
+    beam = build_model(beam_prob, beam_prob.design.x0[None], beam_prob.nominal())
+    bb = modal_basis(beam, 2)
+    assert bb.stress_components is None
+    qb = np.random.default_rng(33).normal(size=(1, 2, 5))
+    np.testing.assert_array_equal(bb.stress(qb),
+                                  beam.stress(np.einsum("bdn,bnk->bdk", bb.shapes, qb)))
