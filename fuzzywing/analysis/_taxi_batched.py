@@ -217,13 +217,22 @@ def _flat_from(profile: Callable[[np.ndarray], np.ndarray], v: np.ndarray, dist:
 
 
 def _group(sb: _SubBatch, xi0: np.ndarray, steps: int, count: int, rr: np.ndarray | None
-           ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+           ) -> tuple[np.ndarray, ...]:
     """``count`` consecutive chunks of ``steps`` steps each, from the state ``xi0`` (b, nk).
 
     ``rr`` (b, 2, count * steps + 1) is the runway over them, ``None`` on the flat. Returns the
     states at the chunk starts (b, count, nk), the bounds ``Delta`` (b, count, nk) of
-    ``|xi_m - xi_start|`` within each chunk, the largest runway change from a chunk's start
-    (b, count, 2), the runway at the chunk ends (b, count, 2) and the state after the last.
+    ``|xi_m - xi_start|`` within each chunk, the bounds ``E`` (b, count, nk) of the distance of
+    ``xi_m`` from the straight line between the chunk's end states, the largest runway change
+    from a chunk's start (b, count, 2), the runway at the chunk ends (b, count, 2) and the state
+    after the last.
+
+    ``E`` follows from the second differences of the recursion: ``delta_m = xi_{m+1} - xi_m =
+    (lam - 1) xi_m + d_m``, so ``|delta_m - delta_{m-1}| <= |lam - 1| (|lam - 1| (|xi_0| +
+    Delta) + max |d|) + max |d_m - d_{m-1}| = M``, and a sequence whose second differences stay
+    within ``M`` is within ``M m (L - m) / 2 <= M L^2 / 8`` of its chord. It is small for the
+    slow modes (``|lam - 1|`` of order 1e-3), whose first-order bound ``Delta`` grows with the
+    chunk.
     """
     bs, nk = xi0.shape
     lam_l, weights, factor, growth = _jump(sb.lam, steps)
@@ -234,8 +243,10 @@ def _group(sb: _SubBatch, xi0: np.ndarray, steps: int, count: int, rr: np.ndarra
         starts[:, 0] = xi0
         starts[:, 1:] = powers[:, :-1] * xi0[:, None, :]
         delta = np.abs(starts) * factor[:, None, :]
+        slope = np.abs(sb.lam - 1.0)[:, None, :]
+        chord = (steps**2 / 8.0) * slope**2 * (np.abs(starts) + delta)
         zero = np.zeros((bs, count, 2))
-        return starts, delta, zero, zero, powers[:, -1] * xi0
+        return starts, delta, chord, zero, zero, powers[:, -1] * xi0
     # a runway shared by the samples (a stride-0 view) is worked on once
     shared = bs > 1 and rr.strides[0] == 0
     rs = rr[:1] if shared else rr
@@ -267,23 +278,35 @@ def _group(sb: _SubBatch, xi0: np.ndarray, steps: int, count: int, rr: np.ndarra
     quasi = offset * factor[:, None, :] + growth[:, None, :] * np.einsum(
         "bjg,bgc->bcj", np.abs(sb.vin), var)
     delta = np.where(np.isfinite(quasi), np.minimum(plain, quasi), plain)
+    vin_abs = np.abs(sb.vin)
+    d_max = np.einsum("bjg,bgc->bcj", vin_abs,
+                      np.broadcast_to(np.abs(u).max(axis=3), (bs, 2, count)))
+    dd_max = np.einsum("bjg,bgc->bcj", vin_abs, np.broadcast_to(
+        np.abs(np.diff(u, axis=3)).max(axis=3) if steps > 1 else np.zeros(u.shape[:3]),
+        (bs, 2, count)))
+    slope = np.abs(sb.lam - 1.0)[:, None, :]
+    chord = (steps**2 / 8.0) * (slope * (slope * (np.abs(starts) + delta) + d_max) + dd_max)
     r4 = rs[:, :, 1:].reshape(rs.shape[0], 2, count, steps)
     first = rs[:, :, :-1].reshape(rs.shape[0], 2, count, steps)[:, :, :, :1]
     rise = np.transpose(np.abs(r4 - first).max(axis=3), (0, 2, 1))
     r_end = np.transpose(r4[:, :, :, -1], (0, 2, 1))
-    return (starts, delta, np.broadcast_to(rise, (bs, count, 2)),
+    return (starts, delta, chord, np.broadcast_to(rise, (bs, count, 2)),
             np.broadcast_to(r_end, (bs, count, 2)), xi)
 
 
 def _scan(sb: _SubBatch, rr_at: Callable[[int, int], np.ndarray], t: np.ndarray,
           starts: list[int], flat_from: float, r0: np.ndarray
-          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+          ) -> tuple[np.ndarray, ...]:
     """Pass 1 over a sub-batch: every chunk in one jump, with bounds over its steps.
 
     ``rr_at(k0, k1)`` is the runway (b, 2, k1 - k0 + 1) over steps ``k0..k1`` and ``r0``
     (b, 2) that at step 0. Returns, per chunk, the outputs at its start and at its end
-    (b, nch, n+4), their bounds of change within it (b, nch, n+4), and the states at the
-    chunk starts (b, nch, nk), the checkpoints of the step-by-step visits.
+    (b, nch, n+4), their bounds of change within it (b, nch, n+4), the states at the chunk
+    starts (b, nch, nk) (the checkpoints of the step-by-step visits), the outputs at step 0,
+    and a second bound (b, nch, n+4) with its end point (b, nch, n+4): the outputs lie within
+    that bound of the segment from their start values to the end point (the eigen-coordinates
+    whose chord bound ``E`` beats ``Delta`` follow their chord, the others and the runway stay
+    at their start values, each within its bound).
     """
     k1 = t.size
     nch = len(starts)
@@ -304,7 +327,8 @@ def _scan(sb: _SubBatch, rr_at: Callable[[int, int], np.ndarray], t: np.ndarray,
         *arrays, xi = _group(sb, xi, steps, count, rr)
         parts.append(arrays)
         k0 += steps * count
-    ckpt, delta, rise, r_end = (np.concatenate(a, axis=1) for a in zip(*parts, strict=True))
+    ckpt, delta, chord, rise, r_end = (np.concatenate(a, axis=1)
+                                       for a in zip(*parts, strict=True))
     xi_end = np.concatenate([ckpt[:, 1:], xi[:, None, :]], axis=1)
     w = sb.gout[:, :, 0::2] - 1j * sb.gout[:, :, 1::2]   # outputs = Re(w xi) + dout r
     wt_re = np.ascontiguousarray(np.transpose(w.real, (0, 2, 1)))
@@ -314,9 +338,15 @@ def _scan(sb: _SubBatch, rr_at: Callable[[int, int], np.ndarray], t: np.ndarray,
              + np.matmul(r_end, dt))
     o_first = np.matmul(r0[:, None, :], dt)  # at rest (xi = 0) on the runway at step 0
     o_start = np.concatenate([o_first, o_end[:, :-1]], axis=1)
-    change = (np.matmul(delta, np.transpose(np.abs(w), (0, 2, 1)))
-              + np.matmul(rise, np.abs(dt)))
-    return o_start, o_end, change, ckpt, o_first[:, 0]
+    w_abs_t = np.transpose(np.abs(w), (0, 2, 1))
+    change = np.matmul(delta, w_abs_t) + np.matmul(rise, np.abs(dt))
+    along = chord < delta                                 # these follow their chord
+    change_c = np.matmul(np.where(along, chord, delta), w_abs_t) + np.matmul(rise, np.abs(dt))
+    held = np.where(along, 0.0, xi_end - ckpt)            # the others held at the start,
+    r_start = np.concatenate([r0[:, None, :], r_end[:, :-1]], axis=1)  # and the runway too
+    o_tip = o_end - (np.matmul(held.real, wt_re) - np.matmul(held.imag, wt_im)
+                     + np.matmul(r_end - r_start, dt))
+    return o_start, o_end, change, ckpt, o_first[:, 0], change_c, o_tip
 
 
 def batched_locked_taxi(*, ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: np.ndarray,
@@ -384,6 +414,8 @@ def batched_locked_taxi(*, ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: 
     q_start = np.zeros((b, nch, n))      # modal coordinates at the first step of each chunk
     q_end = np.zeros((b, nch, n))        # and at its last
     s_rise = np.zeros((b, nch))          # bound of the stress rise within a chunk [Pa]
+    s_chord = np.zeros((b, nch))         # the same about the chord (see _scan) [Pa]
+    q_chord = np.zeros((b, nch, n))      # end point of the chord
     tire_ub = np.zeros((b, nch, 2))      # bound of the tire forces within a chunk [N]
     proven = np.zeros((b, nch), dtype=bool)  # friction and contact hold within the chunk
     tmax = np.zeros((b, 2))              # largest tire force at the steps computed exactly
@@ -413,15 +445,19 @@ def batched_locked_taxi(*, ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: 
                 out[:, :, :road.shape[2] - ka] = src[:, :, ka:]
             return np.broadcast_to(out, road.shape[:2] + out.shape[2:]) if shared else out
 
-        o_start, o_end, change, ckpt, o_first = _scan(sb, rr_at, t, starts, flat_from,
-                                                      rr_at(0, 0)[:, :, 0])
+        o_start, o_end, change, ckpt, o_first, change_c, o_tip = _scan(
+            sb, rr_at, t, starts, flat_from, rr_at(0, 0)[:, :, 0])
         tire_start = t0[idx][:, None, :] + o_start[:, :, ft_rows]
         tire_end = t0[idx][:, None, :] + o_end[:, :, ft_rows]
         tire_first = t0[idx] + o_first[:, ft_rows]
         q_start[idx] = o_start[:, :, :n]
         q_end[idx] = o_end[:, :, :n]
         s_rise[idx] = np.matmul(change[:, :, :n], per_mode[idx][:, :, None])[:, :, 0]
-        tire_ub[idx] = tire_start + change[:, :, ft_rows]
+        s_chord[idx] = np.matmul(change_c[:, :, :n], per_mode[idx][:, :, None])[:, :, 0]
+        q_chord[idx] = o_tip[:, :, :n]
+        # the tire forces are linear along the chord: the larger end bounds them there
+        tire_ub[idx] = np.minimum(tire_start + change[:, :, ft_rows], np.maximum(
+            tire_start, t0[idx][:, None, :] + o_tip[:, :, ft_rows]) + change_c[:, :, ft_rows])
         proven[idx] = (np.all(np.abs(o_start[:, :, fo_rows]) + change[:, :, fo_rows]
                               <= lim[:, None, :], axis=2)
                        & np.all(tire_start - change[:, :, ft_rows] >= floor[:, None, :],
@@ -445,12 +481,18 @@ def batched_locked_taxi(*, ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: 
     lower = s_try.max(axis=1)
     d_end = q_try[rows_b, np.argmax(s_try, axis=1)]                        # s(d_end) = lower
     dd_end = np.maximum(np.einsum("bn,bn->b", d_end, d_end), np.finfo(float).tiny)
-    a_st = np.einsum("bn,bcn->bc", d_end, q_start) / dd_end[:, None]
-    s_start = np.minimum(
-        np.einsum("bn,bcn->bc", per_mode, np.abs(q_start)),
-        np.abs(a_st) * lower[:, None] + np.einsum(
-            "bn,bcn->bc", per_mode, np.abs(q_start - a_st[:, :, None] * d_end[:, None, :])))
-    need = (s_start + s_rise > lower[:, None] * (1.0 + 1e-12)) | ~proven
+
+    def tight(q: np.ndarray) -> np.ndarray:
+        """Tight stress bound (B, nch) of states ``q`` (B, nch, n) about ``d_end``."""
+        a = np.matmul(q, d_end[:, :, None])[:, :, 0] / dd_end[:, None]
+        pm = per_mode[:, :, None]
+        return np.minimum(np.matmul(np.abs(q), pm)[:, :, 0], np.abs(a) * lower[:, None]
+                          + np.matmul(np.abs(q - a[:, :, None] * d_end[:, None, :]), pm)[:, :, 0])
+
+    s_start = tight(q_start)
+    # the stress is a seminorm, hence convex: on the chord it stays below its larger end
+    ub = np.minimum(s_start + s_rise, np.maximum(s_start, tight(q_chord)) + s_chord)
+    need = (ub > lower[:, None] * (1.0 + 1e-12)) | ~proven
     need |= np.any(tire_ub > tmax[:, None, :], axis=2)
     need &= good[:, None]
 

@@ -354,15 +354,18 @@ def test_batched_path_with_speeds_and_gear_distances_of_its_own_per_sample(monke
 def test_chunk_jump_bounds_hold_for_every_step():
     # the pass-1 bounds of the batched path: for random stable eigenvalues and drives, the
     # states of every step of a chunk stay within Delta of the chunk's start (the inequality
-    # |xi_m - xi_0| <= |xi_0| min(2, m |lam - 1|) + sum |d|, and its quasi-static variant),
-    # and the jump reproduces the last state of the plain recursion
+    # |xi_m - xi_0| <= |xi_0| min(2, m |lam - 1|) + sum |d|, and its quasi-static variant) and
+    # within E of the chord between the chunk's end states (second differences), and the jump
+    # reproduces the last state of the plain recursion
     from fuzzywing.analysis import _taxi_batched as tb
 
     rng = np.random.default_rng(2)
     b, nk, steps, count = 6, 4, 16, 5
     radius = rng.uniform(0.9, 1.0, (b, nk))
     radius[:, 0] = 1.0                      # an undamped coordinate
-    lam = radius * np.exp(1j * rng.uniform(0, 0.5, (b, nk)))
+    angle = rng.uniform(0, 0.5, (b, nk))
+    angle[:, 1] = 1e-3                      # a slow one
+    lam = radius * np.exp(1j * angle)
 
     class _Sb:  # the few attributes _group uses
         pass
@@ -372,25 +375,33 @@ def test_chunk_jump_bounds_hold_for_every_step():
     sb.vin = rng.standard_normal((b, nk, 2)) + 1j * rng.standard_normal((b, nk, 2))
     rr = np.cumsum(rng.standard_normal((b, 2, count * steps + 1)), axis=2) * 0.01
     xi0 = rng.standard_normal((b, nk)) + 1j * rng.standard_normal((b, nk))
-    starts, delta, rise, r_end, xi_last = tb._group(sb, xi0, steps, count, rr)
-    u = rr[:, :, :-1] + rr[:, :, 1:]
-    xi = xi0.copy()
-    for c in range(count):
-        np.testing.assert_allclose(starts[:, c], xi, rtol=1e-12, atol=1e-12)
-        for m in range(steps):
-            k = c * steps + m
-            xi = lam * xi + np.einsum("bjg,bg->bj", sb.vin, u[:, :, k])
-            assert np.all(np.abs(xi - starts[:, c]) <= delta[:, c] * (1 + 1e-12) + 1e-15)
-            r_change = np.abs(rr[:, :, k + 1] - rr[:, :, c * steps])
-            assert np.all(r_change <= rise[:, c] + 1e-15)
-        np.testing.assert_allclose(r_end[:, c], rr[:, :, (c + 1) * steps])
-    np.testing.assert_allclose(xi_last, xi, rtol=1e-12, atol=1e-12)
-    # free motion (no runway): the closed form and its bound
-    starts, delta, _, _, xi_last = tb._group(sb, xi0, steps, count, None)
-    xi = xi0.copy()
-    for c in range(count):
-        np.testing.assert_allclose(starts[:, c], xi, rtol=1e-12, atol=1e-12)
-        for _ in range(steps):
-            xi = lam * xi
-            assert np.all(np.abs(xi - starts[:, c]) <= delta[:, c] * (1 + 1e-12) + 1e-15)
-    np.testing.assert_allclose(xi_last, xi, rtol=1e-12, atol=1e-12)
+    def check(rr, expect_tight):
+        starts, delta, chord, rise, r_end, xi_last = tb._group(sb, xi0, steps, count, rr)
+        u = np.zeros((b, 2, count * steps)) if rr is None else rr[:, :, :-1] + rr[:, :, 1:]
+        xi = xi0.copy()
+        ends = np.concatenate([starts[:, 1:], xi_last[:, None]], axis=1)
+        tight_chord = False
+        for c in range(count):
+            np.testing.assert_allclose(starts[:, c], xi, rtol=1e-12, atol=1e-12)
+            for m in range(steps):
+                k = c * steps + m
+                xi = lam * xi + np.einsum("bjg,bg->bj", sb.vin, u[:, :, k])
+                assert np.all(np.abs(xi - starts[:, c]) <= delta[:, c] * (1 + 1e-12) + 1e-15)
+                t = (m + 1) / steps
+                line = (1 - t) * starts[:, c] + t * ends[:, c]
+                assert np.all(np.abs(xi - line) <= chord[:, c] * (1 + 1e-12) + 1e-15)
+                if rr is not None:
+                    r_change = np.abs(rr[:, :, k + 1] - rr[:, :, c * steps])
+                    assert np.all(r_change <= rise[:, c] + 1e-15)
+            if rr is not None:
+                np.testing.assert_allclose(r_end[:, c], rr[:, :, (c + 1) * steps])
+            tight_chord |= bool(np.any(chord[:, c] < 0.5 * delta[:, c]))
+        np.testing.assert_allclose(xi_last, xi, rtol=1e-12, atol=1e-12)
+        # the chord bound is the better one for a slow coordinate under a smooth drive
+        assert tight_chord or not expect_tight
+
+    check(rr, False)  # a random-walk runway
+    k = np.arange(count * steps + 1)
+    smooth = 0.01 * np.sin(2 * np.pi * k / 400.0)[None, None, :] * np.ones((b, 2, 1))
+    check(smooth, True)
+    check(None, True)  # free motion (no runway): the closed form and its bounds
