@@ -173,8 +173,8 @@ def _params(problem: Problem, params: Mapping[str, Any] | None, b: int,
         raise UnknownNameError("parameter", unknown[0], list(problem.params))
     quantities = model_schema(problem.model)[0] if given else {}
     out: dict[str, Any] = {}
-    for key, raw in given.items():
-        value = np.asarray(raw, float)
+    for key in (k for k in prepared.keys if k in given) if given else ():  # problem's order
+        value = np.asarray(given[key], float)
         if value.ndim > 1:
             raise DomainError(f"parameter {key} must be a float or an array (B,), found "
                               f"shape {value.shape}", quantity=key)
@@ -197,7 +197,7 @@ def _params(problem: Problem, params: Mapping[str, Any] | None, b: int,
                           quantity="params") from exc
     batch = int(bb[0])
     # given ones in the order given, then the nominal ones in the problem's order
-    arrays = {k: np.broadcast_to(v, (batch,)) for k, v in out.items()}
+    arrays = {k: np.broadcast_to(out[k], (batch,)) for k in given}
     keys = (*arrays, *(k for k in prepared.keys if k not in arrays)) if arrays else \
         prepared.keys
     return _BatchParams(arrays, prepared, batch, keys), batch
@@ -253,7 +253,7 @@ class _Prepared:
         self._display: dict[tuple[tuple[str, str], ...], dict[str, str]] = {}
 
     def display_units(self, units: Mapping[str, str]) -> dict[str, str]:
-        """:func:`_display_units` of these limits, remembered per set of responses."""
+        """:func:`_limit_display_units` of these limits, remembered per set of responses."""
         key = tuple(units.items())
         out = self._display.get(key)
         if out is None:
@@ -347,14 +347,12 @@ def _constraints(values: Mapping[str, np.ndarray], params: _BatchParams
     return out
 
 
-def _display_units(problem: Problem, units: Mapping[str, str]) -> dict[str, str]:
-    """Return the paper's unit of each response: that of its limit (or the limit it extends)."""
-    return _prepared(problem).display_units(units)
-
-
 def _limit_display_units(limits: Mapping[str, str], units: Mapping[str, str]
                          ) -> dict[str, str]:
-    """The display unit of each response of ``units`` from the units of the ``limits``."""
+    """Return the paper's unit of each response: that of its limit (or the limit it extends).
+
+    ``limits`` maps limit names to the problem file's units; ``units`` the responses to SI.
+    """
     out = {}
     for name, si in units.items():
         if name in ("frequencies", "flutter_frequency") and "frequency_1_lower" in limits:

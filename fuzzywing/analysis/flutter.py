@@ -571,11 +571,11 @@ def _grid(mach_min: float, mach_max: float, points: int) -> np.ndarray:
 def _horner(poly: np.ndarray, mach: float | np.ndarray) -> np.ndarray:
     """``sum_j M^j poly[j]`` of one system's matrix polynomial ``poly`` (T+1, m, m).
 
-    ``mach`` is a float (result (m, m)) or an array (G,) (result (G, m, m)). The operations of
+    ``mach`` is a float (result (m, m)) or an array (G,) (result (G, m, m)); the operations of
     :meth:`AeroelasticSystem._scaled` in the same order, so the matrices agree bit for bit
     with those of the batched search.
     """
-    m = mach if np.ndim(mach) == 0 else np.asarray(mach)[:, None, None]
+    m = mach[:, None, None] if isinstance(mach, np.ndarray) else mach
     if poly.shape[0] == 1:
         return np.broadcast_to(poly[0], np.shape(poly[0] * m)).copy()
     out = poly[-1] * m
