@@ -236,7 +236,9 @@ class ModalBasis:
         comp = self.stress_components
         if comp is None:
             return np.asarray(self.model.stress(np.einsum("bdn,bnk->bdk", self.shapes, q)))
-        return np.asarray(self.model.stress_of_components(np.matmul(comp, q)))
+        # einsum, not matmul: BLAS would start its threads for these (C, n) x (n, k) products
+        # and a busy machine makes them cost more than the work
+        return np.asarray(self.model.stress_of_components(np.einsum("bcn,bnk->bck", comp, q)))
 
     def displacement(self, r: np.ndarray, q: np.ndarray) -> np.ndarray:
         """``r @ Phi q`` for a selector ``r`` (B, n_dof): (B, k) [m]."""

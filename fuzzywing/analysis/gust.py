@@ -901,7 +901,8 @@ def _batched_frequency_response(model: GustModel, grids: np.ndarray, c: np.ndarr
     # matmul, whose per-matrix BLAS calls of these small shapes are slow and thread-bound
     for lo in range(0, b, _FREQ_BLOCK):
         sl = slice(lo, min(lo + _FREQ_BLOCK, b))
-        inv = 1.0 / (1j * grids[sl, :, None] - lam[sl, None, :])          # (b', m, ns)
+        inv = np.subtract(1j * grids[sl, :, None], lam[sl, None, :])      # (b', m, ns)
+        np.reciprocal(inv, out=inv)
         part = np.einsum("bmj,bjr->bmr", inv, res[sl]).reshape(-1, m, nsp, ng)
         if delayed:
             phase = np.exp(-1j * grids[sl, :, None] * tau[sl, None, :])   # (b', m, G)

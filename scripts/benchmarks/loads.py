@@ -7,7 +7,8 @@ the time domain and the von Karman PSD), the way the registered analyses call th
 <= 50 ms for the three. Also the three cases for a batch of 10,000 varied Example 1 samples
 through ``fuzzywing.analyze`` (target <= 10 s). Measured in this process and in a child process with
 ``OPENBLAS_NUM_THREADS=1`` (on a shared 2-core machine threaded BLAS contends with other
-processes); wall and CPU time, the minimum over the repeats.
+processes); wall and CPU time, the minimum over the repeats. Then the CPU time per sample of
+each case for the small batches of the studies (:data:`TABLE`).
 """
 
 from __future__ import annotations
@@ -102,8 +103,45 @@ def _measure_batch(b: int) -> dict[str, float | int]:
     return out
 
 
+#: (problem, case, batch size, repeats) of the small-batch figures.
+TABLE = (("example1", "gust", 128, 9), ("example1", "gust", 1000, 5),
+         ("example1", "landing", 128, 9), ("example1", "landing", 1000, 5),
+         ("example2", "modal", 16, 5), ("example2", "gust", 16, 5),
+         ("example2", "landing", 16, 5), ("example2", "taxiing", 16, 5))
+
+
+def _measure_table() -> dict[str, float]:
+    """CPU time per sample [ms] of ``analyze(..., analyses=(case,))`` for small batches.
+
+    The batches of an optimizer's Monte Carlo or an interval vertex set: Young's modulus and
+    density within +-1 % (seeded), everything else nominal; the median over the repeats of
+    ``time.process_time`` (CPU time of this process, all threads). Example 2's ``modal`` is the
+    finite-element eigen-solution every load case of that example includes.
+    """
+    import numpy as np
+
+    import fuzzywing as fw
+
+    out: dict[str, float] = {}
+    for name, case, b, repeats in TABLE:
+        problem = fw.load_problem(name)
+        rng = np.random.default_rng(1)
+        params = {k: problem.params[k].value * (1 + 0.01 * rng.uniform(-1, 1, b))
+                  for k in ("material.youngs_modulus", "material.density")}
+        fw.analyze(problem, params={k: v[:2] for k, v in params.items()}, analyses=(case,))
+        cpu = []
+        for _ in range(repeats):
+            c0 = time.process_time()
+            fw.analyze(problem, params=params, analyses=(case,))
+            cpu.append(time.process_time() - c0)
+        out[f"table_{name}_{case}_b{b}_cpu_ms_per_sample"] = round(1e3 * float(np.median(cpu)) / b,
+                                                                    3)
+    return out
+
+
 def run() -> dict[str, float | int | str]:
     figures: dict[str, float | int | str] = dict(_measure())
+    figures.update(_measure_table())
     env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1",
            "MKL_NUM_THREADS": "1"}
     code = ("import json, importlib.util, sys; "
