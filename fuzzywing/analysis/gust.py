@@ -424,7 +424,9 @@ class GustResult:
     Attributes
     ----------
     t : ndarray (B, k)
-        Times [s] (the gust front reaches the first strip at 0).
+        Times [s] (the gust front reaches the first strip at 0). Each sample has its own
+        step and duration; a sample's grid shorter than the batch's longest continues
+        evenly, with zero states beyond its own duration.
     gust_velocity : ndarray (B, k)
         Gust velocity at the first strip [m/s].
     plunge : ndarray (B, k)
@@ -493,26 +495,34 @@ def discrete_gust_response(model: GustModel, *, speed: float | np.ndarray,
     v = batch_param("speed", speed, b, positive=True)
     um = batch_param("u_max", u_max, b)
     lg = batch_param("gust_length", gust_length, b, positive=True)
-    crossing = float(np.max(lg / v + model.delay.max(axis=1)))
+    # each sample's own time grid, from its own data only: a sample's result does not depend on
+    # the other samples of its batch (the batch runs to the longest grid; the states of a
+    # sample beyond its own grid are set to zero)
+    om = np.asarray(model.omega, dtype=float).reshape(b, -1)
     if duration is None:
         # the gust crossing the wing, then three periods of the first mode (the plunge and lag
         # states relax without oscillating)
-        duration = crossing + 3.0 * 2.0 * np.pi / float(model.omega.min())
-    dur = batch_param("duration", duration, 1, positive=True)[0]
+        dur = lg / v + model.delay.max(axis=1) + 3.0 * 2.0 * np.pi / om.min(axis=1)
+    else:
+        dur = np.full(b, batch_param("duration", duration, 1, positive=True)[0])
     if n_out is None:
-        step = min(2.0 * np.pi / float(model.omega.max()) / 60.0, float(np.min(lg / v)) / 200.0)
-        n_out = int(np.ceil(dur / step)) + 1
-    if n_out < 3:
+        step = np.minimum(2.0 * np.pi / om.max(axis=1) / 60.0, lg / v / 200.0)
+        counts = np.ceil(dur / step).astype(int) + 1
+    else:
+        counts = np.full(b, int(n_out))
+    if np.any(counts < 3):
         raise DomainError("n_out must be at least 3", quantity="n_out")
-    t = np.linspace(0.0, dur, n_out)
-    dt = t[1] - t[0]
+    dt = dur / (counts - 1)
+    n_out = int(counts.max())
+    t = dt[:, None] * np.arange(n_out)[None, :]  # (B, k)
+    beyond = np.arange(n_out)[None, :] >= counts[:, None]
     nx = model.n_x
     x_out = np.zeros((b, nx, n_out))
     todo = np.arange(b)
     wg_first = None  # the gust at the first strip, when the batched path has formed it
     if b >= BATCHED_MIN if batched is None else batched:
         tau, wts = _batched_delay_groups(model)
-        wg = one_minus_cosine_gust(v[:, None, None] * (t[None, None, :] - tau[:, :, None]),
+        wg = one_minus_cosine_gust(v[:, None, None] * (t[:, None, :] - tau[:, :, None]),
                                    um[:, None, None], lg[:, None, None])  # (B, G, k)
         if np.all(tau[:, 0] == 0.0):  # the first group is the first strip's
             wg_first = wg[:, 0]
@@ -522,10 +532,11 @@ def discrete_gust_response(model: GustModel, *, speed: float | np.ndarray,
         todo = np.flatnonzero(~good)
     for s in todo.tolist():
         delays, weights = _delay_groups(model, s)
-        wg = one_minus_cosine_gust(v[s] * (t[None, :] - delays[:, None]), um[s], lg[s])
+        wg = one_minus_cosine_gust(v[s] * (t[s][None, :] - delays[:, None]), um[s], lg[s])
         f = weights @ wg  # (nx, k)
-        states = _foh_response(model.a[s], model.b[s], f, dt)
+        states = _foh_response(model.a[s], model.b[s], f, float(dt[s]))
         x_out[s] = states[:nx]
+    x_out[np.broadcast_to(beyond[:, None, :], x_out.shape)] = 0.0
     rigid = model.rigid_body
     q = x_out[:, int(rigid):, :]
     sig: np.ndarray | None
@@ -539,10 +550,10 @@ def discrete_gust_response(model: GustModel, *, speed: float | np.ndarray,
                               for i in range(0, n_out, _STRESS_CHUNK)], axis=1)
         peak = sig.max(axis=1)
     if wg_first is None:
-        wg0 = one_minus_cosine_gust(v[:, None] * t[None, :], um[:, None], lg[:, None])
+        wg0 = one_minus_cosine_gust(v[:, None] * t, um[:, None], lg[:, None])
     else:
         wg0 = wg_first
-    return GustResult(t=np.broadcast_to(t, (b, n_out)).copy(), gust_velocity=wg0,
+    return GustResult(t=t, gust_velocity=wg0,
                       plunge=x_out[:, 0, :] if rigid else np.zeros((b, n_out)), modal=q,
                       stress=sig, max_stress=peak)
 
@@ -629,13 +640,15 @@ def _batched_expm(a: np.ndarray) -> np.ndarray:
     return out
 
 
-def _batched_foh_response(a: np.ndarray, bmat: np.ndarray, u: np.ndarray, dt: float,
+def _batched_foh_response(a: np.ndarray, bmat: np.ndarray, u: np.ndarray,
+                          dt: float | np.ndarray,
                           rows: int | None = None,
                           eig: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
                           ) -> tuple[np.ndarray, np.ndarray]:
     """:func:`_foh_response` of a batch: states (B, rows, k) and the samples it solved (B,).
 
-    The first-order-hold matrices of every sample come from :func:`_batched_expm`; the step
+    ``dt`` [s] is one step or a step per sample (B,). The first-order-hold matrices of every
+    sample come from :func:`_batched_expm`; the step
     matrix is diagonalized by a stacked ``numpy.linalg.eig`` and each eigen-coordinate (one of
     each complex pair) runs ``xi_{k+1} = lambda xi_k + d_k`` in a time loop over the batch.
     Samples whose eigenvector matrix is not safely invertible are marked for the per-sample
@@ -647,8 +660,9 @@ def _batched_foh_response(a: np.ndarray, bmat: np.ndarray, u: np.ndarray, dt: fl
     b, ns, m = bmat.shape
     rows = ns if rows is None else int(rows)
     big = np.zeros((b, ns + 2 * m, ns + 2 * m))
-    big[:, :ns, :ns] = a * dt
-    big[:, :ns, ns:ns + m] = bmat * dt
+    dts = np.broadcast_to(np.asarray(dt, dtype=float), (b,))  # a step per sample
+    big[:, :ns, :ns] = a * dts[:, None, None]
+    big[:, :ns, ns:ns + m] = bmat * dts[:, None, None]
     big[:, ns:ns + m, ns + m:] = np.eye(m)
     e = _batched_expm(big)
     ad = e[:, :ns, :ns]
@@ -661,7 +675,7 @@ def _batched_foh_response(a: np.ndarray, bmat: np.ndarray, u: np.ndarray, dt: fl
         good = np.isfinite(cond) & (cond <= 1e8)
     else:
         lam_a, vec, good = eig
-        lam = np.exp(lam_a * dt)
+        lam = np.exp(lam_a * dts[:, None])
         # exp keeps a real eigenvalue real and a conjugate pair conjugate; the one kept of a
         # pair is the one of non-negative imaginary part, as for the step matrix's own
         lam.imag[lam_a.imag == 0.0] = 0.0

@@ -488,3 +488,21 @@ def test_batched_hold_response_from_the_state_eigenvectors_matches_its_own_decom
     for s in range(6):
         ref = _foh_response(gm.a[s], gm.b[s], u[s], dt)[:gm.n_x]
         assert np.all(np.abs(shared[s] - ref) <= 1e-10 * scale[s])
+
+
+def test_discrete_gust_of_a_sample_does_not_depend_on_its_batch():
+    # each sample takes its own time step and duration (from its own frequencies and gust
+    # passage), so the samples that share a batch do not move its sampled peak
+    import fuzzywing as fw
+
+    prob = fw.load_problem("example1")
+    rng = np.random.default_rng(4)
+    b = 12
+    x = prob.design.x0 * (1 + 0.05 * rng.uniform(-1, 1, (b, 2)))
+    e = prob.value("material.youngs_modulus") * (1 + 0.05 * rng.uniform(-1, 1, b))
+    whole = fw.analyze(prob, x, {"material.youngs_modulus": e}, analyses=("gust",))
+    part = fw.analyze(prob, x[8:], {"material.youngs_modulus": e[8:]}, analyses=("gust",))
+    one = fw.analyze(prob, x[9], {"material.youngs_modulus": e[9]}, analyses=("gust",))
+    for key in ("stress_gust_discrete", "stress_gust"):
+        np.testing.assert_allclose(whole[key][8:], part[key], rtol=1e-10)
+        np.testing.assert_allclose(whole[key][9], one[key][0], rtol=1e-10)

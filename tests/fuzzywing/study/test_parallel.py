@@ -24,17 +24,11 @@ class _CountingExecutor:
         return f
 
 
-#: Outputs that depend on the other samples of their batch: the discrete gust's output time grid
-#: is shared by a batch (its step follows the batch's highest frequency), which moves the
-#: sampled peak by up to about 1e-4 relative.
-BATCH_DEPENDENT = {"stress_gust", "stress_gust_discrete", "g.stress_gust"}
-
-
 def _assert_same(got, want):
+    # a sample's outputs do not depend on the other samples of its batch
     assert got.keys() == want.keys()
     for k in want:
-        rtol = 2e-4 if k in BATCH_DEPENDENT else 1e-12
-        np.testing.assert_allclose(got[k], want[k], rtol=rtol, err_msg=k)
+        np.testing.assert_allclose(got[k], want[k], rtol=1e-10, err_msg=k)  # rounding
 
 
 def _batch(b, seed=0):
