@@ -33,15 +33,16 @@ from fuzzywing.study.parallel import MIN_PIECE, worker_pool
 from fuzzywing.study.probabilistic import optimize_probabilistic
 
 #: Settings per example: full and quick. One Example 2 analysis with its load cases costs about
-#: 0.3 s against Example 1's few milliseconds per sample in a batch, so its Monte Carlo and
-#: interval settings are leaner (docs/results.md).
+#: 0.1 s against Example 1's few milliseconds per sample in a batch, so its Monte Carlo and
+#: interval settings are leaner (docs/results.md): the sensitivity method's check of the
+#: gradient signs (9 evaluations per chosen vertex) is left to the final box.
 SETTINGS = {
     ("1", False): dict(n_samples=128, recheck_samples=10_000, propagation="vertex", maxiter=60),
     ("1", True): dict(n_samples=16, recheck_samples=500, propagation="vertex", maxiter=8),
     ("2", False): dict(n_samples=16, recheck_samples=500, propagation="sensitivity",
-                       maxiter=20),
-    ("2", True): dict(n_samples=4, recheck_samples=20, propagation="sensitivity", maxiter=2,
-                      uncertain="none"),
+                       propagation_options={"check": False}, maxiter=20),
+    ("2", True): dict(n_samples=4, recheck_samples=20, propagation="sensitivity",
+                      propagation_options={"check": False}, maxiter=2, uncertain="none"),
 }
 
 

@@ -43,12 +43,14 @@ def _box(problem: Problem, x: np.ndarray, alpha: float, keys: tuple[str, ...]
 
 
 def interval_responses(problem: Problem, x: np.ndarray, opts: StudyOptions,
-                       workers: Workers | None = None
+                       workers: Workers | None = None, *, final: bool = True
                        ) -> tuple[dict[str, tuple[float, float]], int, Any]:
     """Bounds of every output over the alpha-cut box about design ``x`` [SI].
 
-    Returns the bounds by output name, the model evaluations spent and the propagation result
-    (``None`` where the box is a point).
+    ``final=False`` marks a box the optimizer visits on its way: it is propagated with
+    ``opts.propagation_options``; a final box with the method's defaults. Returns the bounds by
+    output name, the model evaluations spent and the propagation result (``None`` where the
+    box is a point).
     """
     keys = uncertain_parameters(problem, opts.uncertain)
     inputs = _box(problem, x, opts.alpha, keys)
@@ -56,15 +58,16 @@ def interval_responses(problem: Problem, x: np.ndarray, opts: StudyOptions,
     if not any(isinstance(v, Interval) for v in inputs.values()):
         out = model({k: np.array([v]) for k, v in inputs.items()})
         return {k: (float(v[0]), float(v[0])) for k, v in out.items()}, 1, None
-    res = propagate_interval(model, inputs, method=opts.propagation, progress=False)
+    extra = {} if final else dict(opts.propagation_options)
+    res = propagate_interval(model, inputs, method=opts.propagation, progress=False, **extra)
     bounds = {k: (float(np.min(iv.lo)), float(np.max(iv.hi))) for k, iv in res.bounds.items()}
     return bounds, int(res.nfev), res
 
 
 def _box_task(problem: Problem, x: np.ndarray, opts: StudyOptions
               ) -> tuple[dict[str, tuple[float, float]], int]:
-    """One box propagation in a worker: its bounds and kernel samples."""
-    bounds, n, _ = interval_responses(problem, x, opts)
+    """One box the optimizer visits, propagated in a worker: its bounds and kernel samples."""
+    bounds, n, _ = interval_responses(problem, x, opts, final=False)
     return bounds, n
 
 
@@ -107,9 +110,9 @@ def _optimize(problem: Problem, opts: StudyOptions, x0: np.ndarray | None,
 
     per_box = 0  # kernel samples of one box propagation
 
-    def bounds_at(x: np.ndarray) -> dict[str, tuple[float, float]]:
+    def bounds_at(x: np.ndarray, final: bool = False) -> dict[str, tuple[float, float]]:
         nonlocal evaluations, per_box
-        b, n, _ = interval_responses(problem, x, opts, workers)
+        b, n, _ = interval_responses(problem, x, opts, workers, final=final)
         evaluations += n
         per_box = n
         return b
@@ -146,7 +149,7 @@ def _optimize(problem: Problem, opts: StudyOptions, x0: np.ndarray | None,
     res, history = run_optimizer(nlp, np.clip(start / scale, lower, upper), opts,
                                  lambda f: -f * m_ref)
     x = np.clip(res.x * scale, lower * scale, upper * scale)
-    bounds = bounds_at(x)
+    bounds = bounds_at(x, final=True)
     constraints = {n: bounds[f"g.{n}"][1] for n in names}
     responses = {k: v for k, v in bounds.items() if not k.startswith("g.")}
     x_bounds = np.stack([x - tol, x + tol])

@@ -39,6 +39,10 @@ class StudyOptions:
         Interval study: the alpha level of the fuzzy inputs (0 = widest, 1 = crisp).
     propagation : str
         Interval study: name of the :mod:`uncertainty` propagation method.
+    propagation_options : dict
+        Interval study: options of that method for the boxes the optimizer visits on its way
+        (e.g. ``{"check": False}`` for ``sensitivity``: no re-check of the gradient signs at the
+        chosen vertices); the final box is always propagated with the method's defaults.
     ordering : {"lower", "midpoint", "midpoint_radius"}
         Interval study: which number of the flutter-Mach interval is maximized (its lower bound,
         its midpoint, or midpoint - k * radius).
@@ -76,6 +80,7 @@ class StudyOptions:
     tol: float = 1e-6
     alpha: float = 0.0
     propagation: str = "vertex"
+    propagation_options: dict[str, Any] = field(default_factory=dict)
     ordering: str = "lower"
     k: float = 1.0
     uncertain: str | tuple[str, ...] = "listed"

@@ -67,3 +67,15 @@ def test_alpha_one_is_the_deterministic_optimum(example1):
     assert lo == hi == pytest.approx(det.objective, rel=1e-9)
     # a crisp box is one point: it is checked once, not recheck_samples times
     assert crisp.check["samples"] == 1 and crisp.check["violations"] == 0
+
+
+def test_propagation_options_apply_to_the_boxes_on_the_way_only(example1):
+    # the sensitivity method without its sign re-check on the optimizer's way costs fewer
+    # analyses; the final box is propagated with the method's defaults (checked) either way
+    base = StudyOptions(propagation="sensitivity", maxiter=2, recheck_samples=50,
+                        uncertain="none")
+    checked = optimize_interval(example1, base)
+    lean = optimize_interval(example1, base.replace(propagation_options={"check": False}))
+    assert lean.nfev < checked.nfev
+    final = interval_responses(example1, lean.x, base)[0]
+    assert lean.responses["flutter_mach"] == final["flutter_mach"]
