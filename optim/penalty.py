@@ -20,7 +20,6 @@ inner solver (scipy's L-BFGS-B, which keeps every point inside the box, with gra
 
 from __future__ import annotations
 
-import inspect
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -31,7 +30,7 @@ from numpy.typing import NDArray
 from scipy.optimize import OptimizeResult
 
 from .problem import NLP
-from .result import STATUS_MESSAGES, OptimResult
+from .result import STATUS_MESSAGES, OptimResult, callback_reporter
 
 Array = NDArray[np.float64]
 
@@ -141,12 +140,7 @@ def minimize_penalty(nlp: NLP, opts: PenaltyOptions,
     status = 1
     f_prev = np.inf
     viol_prev = NLP.violation(ce, ci)
-    wants_result = False
-    if callback is not None:
-        try:
-            wants_result = "intermediate_result" in inspect.signature(callback).parameters
-        except (TypeError, ValueError):
-            wants_result = False
+    report = callback_reporter(callback)
     nit = 0
     inner_msg = ""
     fx = f0
@@ -219,15 +213,9 @@ def minimize_penalty(nlp: NLP, opts: PenaltyOptions,
         if converged:
             status = 0
             break
-        if callback is not None:
-            try:
-                if wants_result:
-                    callback(intermediate_result=OptimizeResult(x=x.copy(), fun=fx))
-                else:
-                    callback(x.copy())
-            except StopIteration:
-                status = 5
-                break
+        if report is not None and report(x, fx):
+            status = 5
+            break
         if nit >= opts.maxiter:
             status = 1
             break

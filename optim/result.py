@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import inspect
+from collections.abc import Callable
 from typing import Any
 
+import numpy as np
 from scipy.optimize import OptimizeResult
 
 #: Status codes shared by every method of :mod:`optim`.
@@ -17,6 +20,34 @@ STATUS_MESSAGES: dict[int, str] = {
     5: "Stopped by the callback.",
     6: "Inner unconstrained minimisation failed.",
 }
+
+
+def callback_reporter(callback: Callable[..., Any] | None
+                      ) -> Callable[[np.ndarray, float], bool] | None:
+    """The user's callback in either of scipy's styles, as ``report(x, f) -> stop``.
+
+    ``callback(intermediate_result=OptimizeResult(x=..., fun=...))`` when the callback has a
+    parameter of that name, else ``callback(x)``; ``report`` returns True when the callback
+    raised ``StopIteration`` (scipy's way to ask for a stop). ``None`` for no callback.
+    """
+    if callback is None:
+        return None
+    try:
+        wants_result = "intermediate_result" in inspect.signature(callback).parameters
+    except (TypeError, ValueError):
+        wants_result = False
+
+    def report(x: np.ndarray, f: float) -> bool:
+        try:
+            if wants_result:
+                callback(intermediate_result=OptimizeResult(x=x.copy(), fun=f))
+            else:
+                callback(x.copy())
+        except StopIteration:
+            return True
+        return False
+
+    return report
 
 
 class OptimResult(OptimizeResult):

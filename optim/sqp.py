@@ -18,12 +18,11 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import OptimizeResult
 
 from .hessian import DampedBFGS, convexify
 from .problem import NLP
 from .qp import QP, QPResult, elastic_qp, get_qp_solver, solve_qp
-from .result import STATUS_MESSAGES, OptimResult
+from .result import STATUS_MESSAGES, OptimResult, callback_reporter
 
 Array = NDArray[np.float64]
 
@@ -70,14 +69,6 @@ class SQPOptions:
 
 def _viol_terms(ce: Array, ci: Array) -> tuple[Array, Array]:
     return np.abs(ce), np.maximum(-ci, 0.0)
-
-
-def _callback_wants_result(callback: Callable[..., Any]) -> bool:
-    try:
-        params = inspect.signature(callback).parameters
-    except (TypeError, ValueError):
-        return False
-    return "intermediate_result" in params
 
 
 class _Hessian:
@@ -127,7 +118,7 @@ def minimize_sqp(nlp: NLP, opts: SQPOptions,
     status = 1
     nit = 0
     stat = comp = np.inf
-    wants_result = callback is not None and _callback_wants_result(callback)
+    report = callback_reporter(callback)
     ls_resets = 0
     alpha = 0.0
     merit = np.nan
@@ -236,14 +227,8 @@ def minimize_sqp(nlp: NLP, opts: SQPOptions,
                                 "nfev": nlp.nfev, "kkt_estimated": True})
                 estimated = True
                 status = 0
-                if callback is not None:
-                    try:
-                        if wants_result:
-                            callback(intermediate_result=OptimizeResult(x=x.copy(), fun=f))
-                        else:
-                            callback(x.copy())
-                    except StopIteration:
-                        pass  # converged anyway
+                if report is not None:
+                    report(x, f)  # converged anyway: a stop request changes nothing
                 break
         prev_unit = dnorm if unit else 0.0
         g_new = nlp.grad(x_new, f_new)
@@ -255,17 +240,11 @@ def minimize_sqp(nlp: NLP, opts: SQPOptions,
         history[-1]["soc"] = soc_used
         x, f, ce, ci, g, JE, JI = x_new, f_new, ce_new, ci_new, g_new, JE_new, JI_new
         nit += 1
-        if callback is not None:
-            try:
-                if wants_result:
-                    callback(intermediate_result=OptimizeResult(x=x.copy(), fun=f))
-                else:
-                    callback(x.copy())
-            except StopIteration:
-                status = 5
-                history.append({"nit": nit, "fun": f, "maxcv": NLP.violation(ce, ci),
-                                "nfev": nlp.nfev})
-                break
+        if report is not None and report(x, f):
+            status = 5
+            history.append({"nit": nit, "fun": f, "maxcv": NLP.violation(ce, ci),
+                            "nfev": nlp.nfev})
+            break
 
     viol = NLP.violation(ce, ci)
     message = STATUS_MESSAGES[status]
