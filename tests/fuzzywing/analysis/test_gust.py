@@ -269,25 +269,18 @@ def test_time_and_frequency_domain_agree():
 
 
 @pytest.mark.parametrize("delayed", [False, True])
-def test_batched_psd_response_matches_the_per_sample_solve(delayed, monkeypatch):
+def test_batched_psd_response_matches_the_per_sample_solve(delayed, monkeypatch,
+                                                           varied_example1):
     # varied Example 1 designs and data: the stacked eigen-decompositions (modal superposition
     # of the frequency response) give the per-sample linear solves' a_bar; with made-up gust
     # delays (a swept wing's penetration) the phase factors of the delay groups are exercised
     import dataclasses
 
-    from fuzzywing import load_problem
     from fuzzywing.analysis import gust
-    from fuzzywing.commands.loads import _params
-    from fuzzywing.structure import build_model
 
-    prob = load_problem("example1")
     b = 9
-    rng = np.random.default_rng(5)
-    x = prob.design.x0[None, :] * (1 + 0.05 * rng.uniform(-1, 1, (b, prob.design.x0.size)))
-    params = dict(_params(prob))
-    for key in ("material.youngs_modulus", "geometry.semispan"):
-        params[key] = np.asarray(params[key], float) * (1 + 0.02 * rng.uniform(-1, 1, b))
-    model = build_model(prob, x, params)
+    prob, model, params = varied_example1(b, 5, ("material.youngs_modulus", "geometry.semispan"))
+    rng = np.random.default_rng(5)  # the made-up delays
     seen = {}
     plain = gust.psd_gust_response
 
@@ -321,22 +314,14 @@ def test_leading_edge_delay_of_a_swept_strip_layout():
 
 
 @pytest.mark.parametrize("options", [{}, {"gust_aero": "quasi_steady", "gust_modes": 2}])
-def test_batched_discrete_gust_matches_the_per_sample_recursions(options, monkeypatch):
+def test_batched_discrete_gust_matches_the_per_sample_recursions(options, monkeypatch,
+                                                                 varied_example1):
     # varied Example 1 samples: stacked matrix exponentials, eigen-decompositions and the time
     # loop over the batch give the per-sample histories and peaks
-    from fuzzywing import load_problem
     from fuzzywing.analysis import gust
-    from fuzzywing.commands.loads import _params
-    from fuzzywing.structure import build_model
 
-    prob = load_problem("example1")
     b = 9
-    rng = np.random.default_rng(6)
-    x = prob.design.x0[None, :] * (1 + 0.05 * rng.uniform(-1, 1, (b, prob.design.x0.size)))
-    params = dict(_params(prob))
-    for key in ("material.youngs_modulus", "geometry.semispan"):
-        params[key] = np.asarray(params[key], float) * (1 + 0.02 * rng.uniform(-1, 1, b))
-    model = build_model(prob, x, params)
+    prob, model, params = varied_example1(b, 6, ("material.youngs_modulus", "geometry.semispan"))
     opts = {**prob.options, **options}
     modes = model.modes(3)
     assert b >= gust.BATCHED_MIN

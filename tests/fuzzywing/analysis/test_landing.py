@@ -208,25 +208,17 @@ def _check_against_tight(run):
     return ref, tight, bat
 
 
-def _varied_example1(problem, b, seed):
-    from fuzzywing.kernel import _params
-    from fuzzywing.structure import build_model
-
-    rng = np.random.default_rng(seed)
-    x0 = problem.design.x0
-    x = x0[None, :] * (1 + 0.05 * rng.uniform(-1, 1, (b, x0.size)))  # designs within +-5 %
-    keys = ("material.youngs_modulus", "geometry.semispan", "landing.gear_station",
-            "landing.sink_velocity", "landing.tire_alpha", "landing.tire_beta",
-            "landing.unsprung_weight", "landing.lift_factor")
-    over = {k: problem.params[k].value * (1 + 0.02 * rng.uniform(-1, 1, b)) for k in keys}
-    params, _ = _params(problem, over, b)  # parameters within +-2 %
-    return build_model(problem, x, params), params
+#: The data varied in the landing samples (with the designs).
+LANDING_KEYS = ("material.youngs_modulus", "geometry.semispan", "landing.gear_station",
+                "landing.sink_velocity", "landing.tire_alpha", "landing.tire_beta",
+                "landing.unsprung_weight", "landing.lift_factor")
 
 
-def test_batched_path_matches_the_reference_on_varied_example1_samples(example1):
+def test_batched_path_matches_the_reference_on_varied_example1_samples(example1,
+                                                                       varied_example1):
     from fuzzywing.analysis.landing import landing_of_model
 
-    model, params = _varied_example1(example1, 16, 11)
+    _, model, params = varied_example1(16, 11, LANDING_KEYS)
     _, _, bat = _check_against_tight(
         lambda **kw: landing_of_model(model, params, example1.options, **kw).result)
     # sixteen samples take the batched path by default

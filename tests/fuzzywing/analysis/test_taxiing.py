@@ -264,31 +264,20 @@ def test_pitch_geometry_from_the_static_forces():
 # -- the batched locked path against the per-sample path ------------------------------------
 
 
-def _varied_example1(b: int, seed: int = 3):
-    """Example 1 beam and parameters for ``b`` varied samples (designs +-5 %, data +-2 %)."""
-    from fuzzywing import load_problem
-    from fuzzywing.commands.loads import _params
-    from fuzzywing.structure import build_model
-
-    prob = load_problem("example1")
-    rng = np.random.default_rng(seed)
-    x = prob.design.x0[None, :] * (1 + 0.05 * rng.uniform(-1, 1, (b, prob.design.x0.size)))
-    params = dict(_params(prob))
-    for key in ("material.youngs_modulus", "geometry.semispan", "taxi.main_tire_stiffness",
-                "taxi.nose_tire_stiffness", "taxi.main_static_force", "taxi.damping",
-                "landing.gear_station"):
-        params[key] = np.asarray(params[key], float) * (1 + 0.02 * rng.uniform(-1, 1, b))
-    model = build_model(prob, x, params)
-    return prob, model, params
+#: The data varied in the taxi samples (with the designs).
+TAXI_KEYS = ("material.youngs_modulus", "geometry.semispan", "taxi.main_tire_stiffness",
+             "taxi.nose_tire_stiffness", "taxi.main_static_force", "taxi.damping",
+             "landing.gear_station")
 
 
 @pytest.mark.parametrize("profile", ["one_minus_cosine", "psd"])
-def test_batched_path_matches_the_per_sample_path_on_example1(profile, monkeypatch):
+def test_batched_path_matches_the_per_sample_path_on_example1(profile, monkeypatch,
+                                                              varied_example1):
     # varied designs and data of the beam: the batched recursion (time loop outside, samples
     # inside), its bounded stress search and the per-sample lfilter path give the same maxima
     import fuzzywing.analysis.taxiing as taxiing
 
-    prob, model, params = _varied_example1(10)
+    prob, model, params = varied_example1(10, 3, TAXI_KEYS)
     opts = {**prob.options, "runway_profile": profile}
     modes = model.modes(5)
     new = taxiing.taxi_of_model(model, params, opts, modes, keep_stress=False).result
@@ -332,13 +321,13 @@ def test_batched_path_hands_sliding_and_lifting_samples_to_the_per_sample_path(m
         np.testing.assert_array_equal(res.locked, full.locked)
 
 
-def test_batched_path_with_speeds_and_gear_distances_of_its_own_per_sample(monkeypatch):
+def test_batched_path_with_speeds_and_gear_distances_of_its_own_per_sample(varied_example1):
     # speed and gear distance differ between the samples: the runway is no longer one shared
     # profile (the batched path's stride-0 shortcut does not apply) and the feature ends at a
     # different time for each sample; the chunk bounds still give the per-sample maxima
     import fuzzywing.analysis.taxiing as taxiing
 
-    prob, model, params = _varied_example1(9, seed=5)
+    prob, model, params = varied_example1(9, 5, TAXI_KEYS)
     rng = np.random.default_rng(11)
     params = dict(params)
     for key in ("taxi.speed", "taxi.gear_distance"):

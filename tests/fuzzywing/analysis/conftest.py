@@ -1,0 +1,28 @@
+"""Shared set-up of the analysis tests."""
+
+import numpy as np
+import pytest
+
+
+@pytest.fixture
+def varied_example1():
+    """Factory ``make(b, seed, keys) -> (problem, model, params)``: ``b`` varied Example 1 beams.
+
+    The designs within +-5 % of the initial one and the parameters ``keys`` within +-2 % of
+    their nominal values (seeded), the other parameters nominal; ``params`` is a plain dict.
+    """
+    from fuzzywing import load_problem
+    from fuzzywing.commands.loads import _params
+    from fuzzywing.structure import build_model
+
+    def make(b, seed, keys):
+        prob = load_problem("example1")
+        rng = np.random.default_rng(seed)
+        x0 = prob.design.x0
+        x = x0[None, :] * (1 + 0.05 * rng.uniform(-1, 1, (b, x0.size)))
+        params = dict(_params(prob))
+        for key in keys:
+            params[key] = np.asarray(params[key], float) * (1 + 0.02 * rng.uniform(-1, 1, b))
+        return prob, build_model(prob, x, params), params
+
+    return make
