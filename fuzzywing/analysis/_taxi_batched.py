@@ -52,9 +52,10 @@ __all__ = ["batched_locked_taxi"]
 #: Samples per sub-batch (larger ones stream their per-chunk arrays through memory, smaller
 #: ones pay the per-step overhead of the time loop more often).
 SUB_BATCH = 256
-#: Steps per chunk of the time loop (a chunk's start state is stored for the second visit).
+#: Steps per chunk (a chunk's start state is stored for its step-by-step visit).
 CHUNK = 64
-#: Chunks of largest bound per sample at which the exact stress gives the lower bound.
+#: Chunk ends of largest seminorm bound per sample at which the exact stress gives the lower
+#: bound.
 TOP_CHUNKS = 16
 #: Relative slack of the friction and contact checks (as the per-sample path).
 CHECK_TOL = 1e-9
@@ -129,14 +130,11 @@ class _SubBatch:
         d_acc = minv @ inp
         g_fo = mg_[:, :, None] * (c @ g_acc) - g_ft               # oleo force increments
         d_fo = mg_[:, :, None] * (c @ d_acc) - d_ft
-        self.n, self.nk = n, nk
+        self.nk = nk
         self.lam = lamk
         self.vin = vink
-        self.gq = np.ascontiguousarray(gx[:, iq:])                            # (b, n, 2nk)
         self.gout = np.concatenate([gx[:, iq:], g_ft, g_fo], axis=1)          # (b, n+4, 2nk)
         self.dout = np.concatenate([np.zeros((b, n, 2)), d_ft, d_fo], axis=1)  # (b, n+4, 2)
-        self.d_fo = d_fo
-        self.d_ft = d_ft
 
     def run_chunk(self, xi: np.ndarray, rr: np.ndarray, rows: np.ndarray | slice = slice(None)
                   ) -> np.ndarray:
@@ -402,17 +400,14 @@ def batched_locked_taxi(*, ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: 
     n = na - iq
     k1 = t.size
     per_mode = stress_history(stress, np.broadcast_to(np.eye(n), (b, n, n)).copy())  # (B, n)
-    locked = np.ones(b, dtype=bool)
     stepped = np.zeros(b, dtype=bool)
-    fallback = np.zeros(b, dtype=bool)
     starts = list(range(0, k1 - 1, CHUNK))
     nch = len(starts)
     flat_from = _flat_from(profile, v, dist)
     fo_rows, ft_rows = slice(n + 2, n + 4), slice(n, n + 2)
 
     # -- pass 1: every chunk in one jump, with bounds over its steps -------------------------
-    q_start = np.zeros((b, nch, n))      # modal coordinates at the first step of each chunk
-    q_end = np.zeros((b, nch, n))        # and at its last
+    q_end = np.zeros((b, nch, n))        # modal coordinates at the last step of each chunk
     s_rise = np.zeros((b, nch))          # bound of the stress rise within a chunk [Pa]
     s_chord = np.zeros((b, nch))         # the same about the chord (see _scan) [Pa]
     q_chord = np.zeros((b, nch, n))      # end point of the chord
@@ -450,7 +445,6 @@ def batched_locked_taxi(*, ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: 
         tire_start = t0[idx][:, None, :] + o_start[:, :, ft_rows]
         tire_end = t0[idx][:, None, :] + o_end[:, :, ft_rows]
         tire_first = t0[idx] + o_first[:, ft_rows]
-        q_start[idx] = o_start[:, :, :n]
         q_end[idx] = o_end[:, :, :n]
         s_rise[idx] = np.matmul(change[:, :, :n], per_mode[idx][:, :, None])[:, :, 0]
         s_chord[idx] = np.matmul(change_c[:, :, :n], per_mode[idx][:, :, None])[:, :, 0]
@@ -489,7 +483,8 @@ def batched_locked_taxi(*, ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: 
         return np.minimum(np.matmul(np.abs(q), pm)[:, :, 0], np.abs(a) * lower[:, None]
                           + np.matmul(np.abs(q - a[:, :, None] * d_end[:, None, :]), pm)[:, :, 0])
 
-    s_start = tight(q_start)
+    # a chunk starts where the one before ends; the first at rest (q = 0)
+    s_start = tight(np.concatenate([np.zeros((b, 1, n)), q_end[:, :-1]], axis=1))
     # the stress is a seminorm, hence convex: on the chord it stays below its larger end
     ub = np.minimum(s_start + s_rise, np.maximum(s_start, tight(q_chord)) + s_chord)
     need = (ub > lower[:, None] * (1.0 + 1e-12)) | ~proven

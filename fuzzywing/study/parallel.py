@@ -30,6 +30,7 @@ import numpy as np
 from fuzzywing.exceptions import FuzzyWingError
 from fuzzywing.kernel import analyze
 from fuzzywing.problem import Problem
+from fuzzywing.study.model import response_outputs
 
 __all__ = ["MIN_PIECE", "Workers", "kernel_outputs", "study_workers", "worker_pool"]
 
@@ -117,8 +118,6 @@ def study_workers(workers: Workers | None, count: int) -> Iterator[Workers | Non
 
 def _outputs_task(problem: Problem, x: np.ndarray, params: Mapping[str, np.ndarray],
                   options: Mapping[str, Any] | None) -> dict[str, np.ndarray]:
-    from fuzzywing.study.model import response_outputs
-
     kw = {"options": dict(options)} if options else {}
     return response_outputs(analyze(problem, x=x, params=params, **kw))
 
