@@ -89,7 +89,9 @@ def test_interval_study_on_workers_equals_the_serial_one():
     from fuzzywing.study.interval import optimize_interval
 
     prob = load_problem("example1")
-    opts = StudyOptions(propagation="sensitivity", maxiter=2, recheck_samples=64)
+    # (the two design tolerances only, and no sign re-check on the way: few analyses per box)
+    opts = StudyOptions(propagation="sensitivity", maxiter=2, recheck_samples=64,
+                        uncertain="none", propagation_options={"check": False})
     serial = optimize_interval(prob, opts)
     with worker_pool(2) as workers:
         pooled = optimize_interval(prob, opts, workers=workers)
