@@ -34,12 +34,12 @@ characteristic polynomial, and the decomposition of the last step gives the flut
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
-import scipy.linalg.lapack
 import scipy.optimize
 
 from fuzzywing.aero.piston import PistonMatrices, generalized_matrices
@@ -48,10 +48,16 @@ from fuzzywing.exceptions import DomainError
 from fuzzywing.structure.base import ModalResult, StructuralModel
 
 __all__ = [
+    "DEFAULT_MACH_STEP",
+    "FOUND",
+    "STABLE_TO_LIMIT",
+    "UNSTABLE_AT_START",
     "AeroelasticSystem",
     "FlutterResult",
     "divergence_mach",
     "find_flutter",
+    "flutter_search_options",
+    "flutter_system",
     "track_modes",
 ]
 
@@ -204,6 +210,35 @@ class AeroelasticSystem:
         return np.linalg.eigvals(self.state_matrix(mach))
 
 
+#: Outcomes of a search, :attr:`FlutterResult.status`.
+FOUND, STABLE_TO_LIMIT, UNSTABLE_AT_START = 0, 1, 2
+
+#: Default Mach step of the search grid. The grid is set by its step, so widening the range
+#: adds points instead of coarsening it.
+DEFAULT_MACH_STEP = 0.25
+
+#: Most grid points one search may take; a range or step that needs more is refused as an
+#: input error (``(mach_max - mach_min) / mach_step`` above this is no flutter search).
+MAX_GRID_POINTS = 1_000_000
+
+#: Interior points of a cell refined by the hump guard (the cell is split into this many plus
+#: one sub-cells), and the refinement depth: a flagged cell of the default grid is resolved
+#: down to ``0.25 / 8^3 = 5e-4`` in Mach.
+REFINE_POINTS = 7
+REFINE_LEVELS = 3
+
+#: The hump guard flags a cell where the cubic through the margin's four nearest samples dips
+#: inside the cell below this fraction of the smaller end value (a root approaches the
+#: imaginary axis there and may touch it between the samples).
+DIP_FRACTION = 0.5
+
+_MESSAGES = {
+    FOUND: "loss of stability found",
+    STABLE_TO_LIMIT: "no loss of stability up to the search limit",
+    UNSTABLE_AT_START: "already unstable at the lowest Mach number of the search",
+}
+
+
 @dataclass(frozen=True)
 class FlutterResult:
     """Result of a flutter search; arrays (B,) unless noted.
@@ -211,14 +246,17 @@ class FlutterResult:
     Attributes
     ----------
     mach : numpy.ndarray
-        Flutter (or divergence) Mach number; the search limit where none was found [-].
+        Flutter (or divergence) Mach number [-]; NaN where none was found in the range
+        (:attr:`status` says why).
     frequency : numpy.ndarray
         Flutter frequency ``|Im lambda|`` at the crossing [rad/s]; 0 for divergence, NaN when
-        no instability was found.
+        none was found.
     found : numpy.ndarray of bool
-        An instability was found below the search limit.
+        A loss of stability was found inside the search range.
     kind : numpy.ndarray of int
         ``0`` none, ``1`` flutter, ``2`` divergence.
+    status : numpy.ndarray of int
+        :data:`FOUND`, :data:`STABLE_TO_LIMIT` or :data:`UNSTABLE_AT_START`.
     modes : numpy.ndarray of int, shape (B, 2)
         The two modes (0-based) with the largest participation in the critical eigenvector,
         ascending: the coalescing pair; ``-1`` when none was found.
@@ -227,9 +265,11 @@ class FlutterResult:
     unstable_at_start : numpy.ndarray of bool
         The system is already unstable at the lowest Mach number of the search.
     nfev : int
-        Batched evaluations of the stability function.
+        Batched evaluations of the stability functions.
     mach_limit : float
-        The search limit.
+        The upper end of the search range.
+    mach_start : float
+        The lower end of the search range.
 
     """
 
@@ -242,6 +282,18 @@ class FlutterResult:
     unstable_at_start: np.ndarray
     nfev: int
     mach_limit: float
+    status: np.ndarray
+    mach_start: float = 1.0
+
+    def message(self, index: int = 0) -> str:
+        """Why sample ``index`` has the result it has, in words."""
+        s = int(self.status[index])
+        if s == FOUND:
+            what = "divergence" if int(self.kind[index]) == DIVERGENCE else "flutter"
+            return f"{what} at Mach {float(self.mach[index]):.6g}"
+        if s == STABLE_TO_LIMIT:
+            return f"{_MESSAGES[s]} (Mach {self.mach_limit:g})"
+        return f"{_MESSAGES[s]} (Mach {self.mach_start:g})"
 
 
 def _charpoly(a: np.ndarray) -> np.ndarray:
@@ -266,25 +318,35 @@ def _charpoly(a: np.ndarray) -> np.ndarray:
     return coeffs
 
 
-def _routh_stable(coeffs: np.ndarray) -> np.ndarray:
-    """Whether every root of the polynomials (B, N+1) lies in the open left half plane.
+def _routh_count(coeffs: np.ndarray) -> np.ndarray:
+    """Number of roots in the closed right half plane of polynomials (B, N+1), leading > 0.
 
-    Routh's test: the first column of the Routh array is positive (a zero there, the singular
-    case, counts as not stable).
+    Routh's theorem: the number of sign changes in the first column of the Routh array. A zero
+    (or NaN) in the first column, the singular case, gives ``-1``: the caller counts those
+    samples from their eigenvalues.
     """
     b, n1 = coeffs.shape
-    row0 = coeffs[:, 0::2].copy()
-    row1 = np.zeros_like(row0)
-    row1[:, :coeffs[:, 1::2].shape[1]] = coeffs[:, 1::2]
-    ok = (row0[:, 0] > 0) & (row1[:, 0] > 0) if n1 > 1 else row0[:, 0] > 0
-    for _ in range(n1 - 2):
-        with np.errstate(divide="ignore", invalid="ignore"):
-            factor = row0[:, :1] / row1[:, :1]
-        nxt = np.zeros_like(row0)
-        nxt[:, :-1] = row0[:, 1:] - factor * row1[:, 1:]
-        row0, row1 = row1, nxt
-        ok &= row1[:, 0] > 0
-    return ok
+    w = (n1 + 1) // 2
+    # the two current rows, entries along the first axis (contiguous per entry)
+    r0 = np.zeros((w + 1, b))
+    r1 = np.zeros((w + 1, b))
+    r0[:(n1 + 1) // 2] = coeffs[:, 0::2].T
+    r1[:n1 // 2] = coeffs[:, 1::2].T
+    first = np.empty((n1, b))
+    first[0], first[1] = r0[0], r1[0]
+    factor = np.empty(b)
+    with np.errstate(divide="ignore", invalid="ignore"):  # the singular case, flagged below
+        for k in range(2, n1):
+            np.divide(r0[0], r1[0], out=factor)
+            r0[:-1] -= factor * r1[:-1]  # row k in place of row k-2, shifted one entry below
+            r0[:-1] = r0[1:]
+            r0, r1 = r1, r0
+            first[k] = r1[0]
+    pos = first > 0
+    count = np.add.reduce(pos[1:] != pos[:-1], axis=0).astype(int)
+    singular = ~(np.isfinite(first) & (first != 0)).all(axis=0)
+    count[singular] = -1
+    return count
 
 
 @lru_cache(maxsize=8)
@@ -334,30 +396,42 @@ def _orlando_margins(lam: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 #: Orlando's formula (internal method ``"orlando"``) instead of the characteristic polynomial:
 #: one LAPACK call against the ``N`` Python-level steps of Faddeev-LeVerrier, cheaper while
 #: few systems are evaluated together (measured on 8x8 systems: 50 against 95 us for one
-#: system, about equal at four). Decided per search, not per step, so that a sample's result
-#: does not depend on how many others are still iterating.
+#: system, about equal at four).
 ORLANDO_MAX_BATCH = 3
 
 
-def _hurwitz_margins(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``Delta_{N-1}`` and ``p(0) = det(-A) = det K`` (scaled) of state matrices ``a`` (B, N, N)."""
-    c = _charpoly(a)
-    return _hurwitz_last(c), c[:, -1]
+def _evaluate(system: AeroelasticSystem, mach: np.ndarray | float, method: str
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Unstable-root count and the flutter and divergence margins of each sample (B,).
 
-
-def _margins(system: AeroelasticSystem, mach: np.ndarray | float, method: str
-             ) -> tuple[np.ndarray, np.ndarray]:
-    """Flutter and divergence margins (B,): both > 0 while stable (near the start path)."""
+    ``"hurwitz"``: the count by Routh's array, the margins ``Delta_{N-1}`` and ``p(0)`` of
+    the characteristic polynomial; ``"orlando"``: the same from the eigenvalues; ``"eig"``:
+    the count from the eigenvalues, the product of the damping ratios ``-Re p / |p|`` of the
+    roots ``p`` in the upper half plane, and ``det K(M)``. Every margin is positive while the
+    system is stable.
+    """
     a = system._scaled(system._state_poly, mach)  # type: ignore[attr-defined]
+    if method == "hurwitz" and a.shape[0] <= ORLANDO_MAX_BATCH:
+        method = "orlando"  # the same count and margins, from one LAPACK call
     if method == "hurwitz":
-        return _hurwitz_margins(a)
-    if method == "orlando":  # the same functions from the eigenvalues
-        return _orlando_margins(np.linalg.eigvals(a))
+        c = _charpoly(a)
+        count = _routh_count(c)
+        bad = count < 0
+        if bad.any():  # the singular case of Routh's array: count the eigenvalues
+            count[bad] = (np.linalg.eigvals(a[bad]).real >= 0).sum(axis=1)
+        return count, _hurwitz_last(c), c[:, -1]
+    lam = np.linalg.eigvals(a)
+    count = (lam.real >= 0).sum(axis=1)
+    if method == "orlando":
+        f, d = _orlando_margins(lam)
+        return count, f, d
+    # the product of the damping ratios of the oscillatory roots: like Delta_{N-1} it is zero
+    # exactly when a pair is on the imaginary axis and proportional to its real part near
+    # there, without the Hurwitz determinant's range of magnitudes
+    upper = lam.imag > 0
+    zeta = np.where(upper, -lam.real / np.where(upper, np.abs(lam), 1.0), 1.0)
     div = np.linalg.det(system._scaled(system._stiff_poly, mach))  # type: ignore[attr-defined]
-    if method == "eig":
-        return -np.linalg.eigvals(a).real.max(axis=1), div
-    raise DomainError(f"unknown flutter method {method!r}; available: eig, hurwitz, orlando",
-                      quantity="flutter_method")
+    return count, zeta.prod(axis=1), div
 
 
 def _illinois(func: Callable[[np.ndarray, np.ndarray], np.ndarray], lo: np.ndarray,
@@ -379,7 +453,8 @@ def _illinois(func: Callable[[np.ndarray, np.ndarray], np.ndarray], lo: np.ndarr
     nfev = 0
     for _ in range(maxiter):
         a = active
-        xa = hi[a] - fhi[a] * (hi[a] - lo[a]) / (fhi[a] - flo[a])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xa = hi[a] - fhi[a] * (hi[a] - lo[a]) / (fhi[a] - flo[a])
         xa = np.where(np.isfinite(xa) & (xa > lo[a]) & (xa < hi[a]), xa, 0.5 * (lo[a] + hi[a]))
         step = np.abs(xa - x[a])
         x[a] = xa
@@ -401,84 +476,182 @@ def _illinois(func: Callable[[np.ndarray, np.ndarray], np.ndarray], lo: np.ndarr
     return x, nfev
 
 
-#: Systems evaluated together when a grid block is stacked (bounds the work arrays).
+#: The columns of a bracket's row: its ends, the count at the upper end and both margins at
+#: both ends.
+_BRACKET = ("lo", "hi", "count_hi", "flutter_lo", "flutter_hi", "divergence_lo",
+            "divergence_hi")
+
+#: Systems evaluated together when grid points are stacked (bounds the work arrays).
 _BLOCK = 4096
 
-
-def _margins_block(system: AeroelasticSystem, machs: np.ndarray, method: str
-                   ) -> tuple[np.ndarray, np.ndarray]:
-    """Margins at several Mach numbers at once, each (G, B)."""
-    g, b = machs.size, system.batch
-    stacked = system if g == 1 else system.take(np.tile(np.arange(b), g))
-    fl, dv = _margins(stacked, np.repeat(machs, b), method)
-    return fl.reshape(g, b), dv.reshape(g, b)
+#: Grid points of a single system evaluated together in the scan (one stacked evaluation
+#: covers the usual flutter range of the examples; the scan stops at the first unstable one).
+_SINGLE_BLOCK = 40
 
 
-def _first_crossing(system: AeroelasticSystem, grid: np.ndarray, method: str, which: str
-                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
-    """Grid scan: for each sample the first interval where a margin changes sign.
+@lru_cache(maxsize=16)
+def _cubic_weights(points: int) -> np.ndarray:
+    """Weights (3, points, 4) of the cubic through four equally spaced samples.
 
-    Blocks of grid points are evaluated together (all of them for a single design), and
-    samples leave the scan as soon as their crossing is bracketed.
+    For a cell between samples ``1, 2`` of the window (``[0]``), ``0, 1`` (``[1]``, the first
+    cell of a sequence) and ``2, 3`` (``[2]``, the last), the cubic's values at ``points``
+    interior points of the cell.
     """
-    b = system.batch
-    lo = np.full(b, np.nan)
-    hi = np.full(b, np.nan)
-    kind = np.zeros(b, int)
-    flo = np.full(b, np.nan)
-    fhi = np.full(b, np.nan)
-    g0 = int(min(grid.size, max(1, _BLOCK // b)))  # the start and as many points as fit
-    f0, d0 = _margins_block(system, grid[:g0], method)
-    if which == "divergence":
-        f0 = np.full_like(d0, np.inf)
-    nfev = g0
+    t = np.arange(1, points + 1) / (points + 1)
+    nodes = np.arange(4.0)
+    out = np.empty((3, points, 4))
+    for w, start in enumerate((1.0, 0.0, 2.0)):
+        x = start + t
+        for j in range(4):
+            others = nodes[nodes != j]
+            out[w, :, j] = np.prod((x[:, None] - others) / (j - others), axis=1)
+    out.flags.writeable = False
+    return out
+
+
+def _dip_flags(values: np.ndarray) -> np.ndarray:
+    """Cells (..., S-1) of sample sequences (..., S) where the hump guard asks for refinement.
+
+    ``values`` are a positive margin at equally spaced points. A cell is flagged where the
+    cubic through the four nearest samples dips inside it below :data:`DIP_FRACTION` of the
+    smaller end value (or to zero). Sequences of fewer than four points are interpolated
+    linearly, which cannot dip.
+    """
+    s = values.shape[-1]
+    cells = s - 1
+    if s < 4:
+        return np.zeros(values.shape[:-1] + (cells,), bool)
+    w = _cubic_weights(7)
+    # windows of four samples around each cell: cell k uses k-1..k+2, clipped at the ends
+    start = np.clip(np.arange(cells) - 1, 0, s - 4)
+    which = np.where(np.arange(cells) == 0, 1, np.where(np.arange(cells) == cells - 1, 2, 0))
+    which = np.where(start == np.arange(cells) - 1, 0, which)
+    win = np.stack([values[..., start + j] for j in range(4)], axis=-1)  # (..., cells, 4)
+    model = np.einsum("cpj,...cj->...cp", w[which], win)  # (..., cells, 7)
+    ends = np.minimum(values[..., :-1], values[..., 1:])
+    low = model.min(axis=-1)
+    return (low < DIP_FRACTION * ends) | ~np.isfinite(low)
+
+
+def _scan(system: AeroelasticSystem, grid: np.ndarray, method: str
+          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+    """Counts and margins on the grid, each sample up to its first unstable point.
+
+    Returns
+    -------
+    count : numpy.ndarray of int, shape (G, B)
+        Unstable roots at each grid point (-1 past the sample's first unstable point).
+    flut, div : numpy.ndarray, shape (G, B)
+        The margins there (NaN past it).
+    stop : numpy.ndarray of int, shape (B,)
+        Index of the first unstable grid point, ``G`` where none is.
+    nfev : int
+        Batched evaluations.
+
+    """
+    b, g_all = system.batch, grid.size
+    count = np.full((g_all, b), -1)
+    flut = np.full((g_all, b), np.nan)
+    div = np.full((g_all, b), np.nan)
+    stop = np.full(b, g_all)
     active = np.arange(b)
-    prev_f, prev_d = f0[0], d0[0]
-    j = 1
-    pending: tuple[np.ndarray, np.ndarray] | None = (f0[1:], d0[1:]) if g0 > 1 else None
-    while j < grid.size and active.size:
-        if pending is not None:  # evaluated with the start point
-            fl, dv = pending
-            g = fl.shape[0]
-            pending = None
-        else:
-            g = int(max(1, min(grid.size - j, _BLOCK // active.size)))
-            sub = system if active.size == b else system.take(active)
-            fl, dv = _margins_block(sub, grid[j:j + g], method)
-            nfev += g
-        if which == "divergence":
-            fl = np.full_like(dv, np.inf)
-        allf = np.concatenate([prev_f[None], fl], axis=0)  # (g + 1, A)
-        alld = np.concatenate([prev_d[None], dv], axis=0)
-        allm = grid[j - 1:j + g]
-        bad = (allf[1:] <= 0) | (alld[1:] <= 0)  # (g, A)
-        hit = bad.any(axis=0)
-        t = np.argmax(bad, axis=0)  # first bad interval of each sample
-        cols = np.flatnonzero(hit)
-        if cols.size:
-            tt = t[cols]
-            pf, cf = allf[tt, cols], allf[tt + 1, cols]
-            pd, cd = alld[tt, cols], alld[tt + 1, cols]
-            hit_f, hit_d = cf <= 0, cd <= 0
-            # where both flipped in one interval, keep the one that flipped first (linear guess)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                use_d = hit_d & (~hit_f | (pd / (pd - cd) < pf / (pf - cf)))
-            idx = active[cols]
-            lo[idx], hi[idx] = allm[tt], allm[tt + 1]
-            kind[idx] = np.where(use_d, DIVERGENCE, FLUTTER)
-            flo[idx] = np.where(use_d, pd, pf)
-            fhi[idx] = np.where(use_d, cd, cf)
-        keep = ~hit
-        prev_f, prev_d = allf[-1, keep], alld[-1, keep]
-        active = active[keep]
+    j, nfev = 0, 0
+    while j < g_all and active.size:
+        cap = _SINGLE_BLOCK if active.size == 1 else _BLOCK // active.size
+        g = int(max(1, min(g_all - j, cap)))
+        sub = system if active.size == b else system.take(active)
+        stacked = sub if g == 1 else sub.take(np.tile(np.arange(active.size), g))
+        c, f, d = _evaluate(stacked, np.repeat(grid[j:j + g], active.size), method)
+        nfev += g
+        c, f, d = (v.reshape(g, active.size) for v in (c, f, d))
+        unstable = c > 0
+        hit = unstable.any(axis=0)
+        first = np.where(hit, np.argmax(unstable, axis=0), g)
+        rows = np.arange(g)[:, None] <= first[None, :]  # up to and including the first
+        count[j:j + g][:, active] = np.where(rows, c, -1)
+        flut[j:j + g][:, active] = np.where(rows, f, np.nan)
+        div[j:j + g][:, active] = np.where(rows, d, np.nan)
+        stop[active[hit]] = j + first[hit]
+        active = active[~hit]
         j += g
-    return lo, hi, flo, fhi, kind, nfev
+    return count, flut, div, stop, nfev
+
+
+def _guard(system: AeroelasticSystem, sample: np.ndarray, xlo: np.ndarray, xhi: np.ndarray,
+           f_ends: np.ndarray, d_ends: np.ndarray, method: str, level: int
+           ) -> tuple[np.ndarray, np.ndarray, int]:
+    """Refine the flagged cells ``[xlo, xhi]`` of samples ``sample`` (one entry per cell).
+
+    ``f_ends``, ``d_ends`` (P, 2) are the margins at the cell ends. Each cell is split by
+    :data:`REFINE_POINTS` interior points; a sub-cell whose upper end is unstable brackets a
+    crossing, and stable sub-cells that the cubic guard flags again are refined in turn,
+    :data:`REFINE_LEVELS` deep. Returns the brackets found, any number per sample: their
+    samples and a table (K, 7) of :data:`_BRACKET` values, and the batched evaluations made.
+    """
+    r = REFINE_POINTS
+    p = sample.size
+    t = np.arange(1, r + 1) / (r + 1)
+    pts = xlo[:, None] + (xhi - xlo)[:, None] * t[None, :]  # (P, r)
+    c, f, d = _evaluate(system.take(np.repeat(sample, r)), pts.ravel(), method)
+    nfev = 1
+    c, f, d = c.reshape(p, r), f.reshape(p, r), d.reshape(p, r)
+    xs = np.concatenate([xlo[:, None], pts, xhi[:, None]], axis=1)  # (P, r + 2)
+    unstable = c > 0
+    hit = unstable.any(axis=1)
+    # index in xs of the first unstable point (r + 2, past the end, where none is)
+    first = np.where(hit, np.argmax(unstable, axis=1) + 1, r + 2)
+    seq_f = np.concatenate([f_ends[:, :1], f, f_ends[:, 1:]], axis=1)
+    seq_d = np.concatenate([d_ends[:, :1], d, d_ends[:, 1:]], axis=1)
+    h, j = np.flatnonzero(hit), first[hit]
+    out = [(sample[h], np.stack([xs[h, j - 1], xs[h, j], c[h, j - 1], seq_f[h, j - 1],
+                                 seq_f[h, j], seq_d[h, j - 1], seq_d[h, j]], axis=1))]
+    if level < REFINE_LEVELS:
+        flags = _dip_flags(seq_f) | _dip_flags(seq_d)  # (P, r + 1) sub-cells
+        flags &= np.arange(r + 1)[None, :] < (first - 1)[:, None]  # both ends stable
+        kk, cc = np.nonzero(flags)
+        if kk.size:
+            s2, v2, nf = _guard(system, sample[kk], xs[kk, cc], xs[kk, cc + 1],
+                                np.stack([seq_f[kk, cc], seq_f[kk, cc + 1]], axis=1),
+                                np.stack([seq_d[kk, cc], seq_d[kk, cc + 1]], axis=1),
+                                method, level + 1)
+            nfev += nf
+            out.append((s2, v2))
+    return np.concatenate([o[0] for o in out]), np.concatenate([o[1] for o in out]), nfev
+
+
+@lru_cache(maxsize=16)
+def _grid(mach_min: float, mach_max: float, mach_step: float) -> np.ndarray:
+    """The scan grid: ``mach_min`` in steps of ``mach_step``, the last point ``mach_max``.
+
+    Read-only: it is shared between calls.
+    """
+    cells = max(1, math.ceil((mach_max - mach_min) / mach_step - 1e-9))
+    grid = mach_min + mach_step * np.arange(cells + 1)
+    grid[-1] = mach_max
+    grid.flags.writeable = False
+    return grid
+
+
+def _check_range(mach_min: float, mach_max: float, mach_step: float) -> None:
+    """Refuse a search range or step that is not a flutter search (input errors)."""
+    if not (math.isfinite(mach_min) and math.isfinite(mach_max) and 0 < mach_min < mach_max):
+        raise DomainError(f"flutter search needs 0 < mach_min < mach_max, both finite; found "
+                          f"{mach_min}, {mach_max}", quantity="flutter_mach_max")
+    if not (math.isfinite(mach_step) and mach_step > 0):
+        raise DomainError(f"flutter Mach step must be finite and > 0, found {mach_step}",
+                          quantity="flutter_mach_step")
+    points = (mach_max - mach_min) / mach_step
+    if points > MAX_GRID_POINTS:
+        raise DomainError(f"flutter search range [{mach_min:g}, {mach_max:g}] in steps of "
+                          f"{mach_step:g} needs {points:.3g} grid points, more than "
+                          f"{MAX_GRID_POINTS:,}: narrow the range (flutter_mach_max) or "
+                          f"widen the step (flutter_mach_step)", quantity="flutter_mach_max")
 
 
 def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: float = 30.0,
-                 grid_points: int = 30, method: str = "auto", xtol: float = 1e-9,
-                 maxiter: int = 60) -> FlutterResult:
-    """Lowest Mach number in ``[mach_min, mach_max]`` at which the system loses stability.
+                 mach_step: float = DEFAULT_MACH_STEP, method: str = "auto",
+                 xtol: float = 1e-9, maxiter: int = 60) -> FlutterResult:
+    """First Mach number in ``[mach_min, mach_max]`` at which the system loses stability.
 
     Parameters
     ----------
@@ -486,60 +659,160 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
         The batch of modal aeroelastic systems.
     mach_min, mach_max : float
         Search range of the Mach number [-].
-    grid_points : int
-        Points of the uniform bracketing grid (including both ends).
+    mach_step : float
+        Step of the scan grid [-]; the last cell ends at ``mach_max``.
     method : {"auto", "hurwitz", "eig"}
-        Stability function (module docstring); the Hurwitz determinant is cheaper per system
-        and nearly linear in ``M`` near the root (4 Illinois steps against about 8), but
-        ill-conditioned for many modes: ``"auto"`` takes it up to :data:`HURWITZ_MAX_MODES`
-        modes and the eigenvalues above.
+        How the unstable roots are counted and which margins bracket the crossing:
+        ``"hurwitz"`` Routh's array and the Hurwitz determinant of the characteristic
+        polynomial (cheap for large batches, but ill-conditioned for many modes),
+        ``"eig"`` the eigenvalues and the spectral abscissa; ``"auto"`` takes the first up
+        to :data:`HURWITZ_MAX_MODES` modes.
     xtol : float
         Relative tolerance of the root.
     maxiter : int
         Iteration limit of the root finder.
 
+    Returns
+    -------
+    FlutterResult
+        ``mach`` is NaN where no loss of stability lies inside the range; ``status`` tells
+        an instability at ``mach_min`` from stability up to ``mach_max``.
+
+    Raises
+    ------
+    DomainError
+        If the range or step is not finite and positive, or needs more than
+        :data:`MAX_GRID_POINTS` grid points, or ``method`` is unknown.
+
+    Notes
+    -----
+    The search has three stages.
+
+    1. **Count.** At every point of the grid the unstable roots are counted (Routh's array,
+       or the eigenvalues). The first grid point with a positive count brackets a loss of
+       stability with the point before it, whatever happened inside the cell: two pairs
+       going unstable together, one going unstable while another re-stabilizes, a
+       divergence beside a flutter crossing. A sign test of one determinant cancels in
+       these cases; a count does not.
+    2. **Hump guard.** A root that goes unstable and back inside one cell leaves the count
+       at both ends at zero. Each stable cell is tested by the cubic through the four
+       nearest samples of each margin (the last Hurwitz determinant, or for ``"eig"`` the
+       product of the modal damping ratios, both zero exactly when a pair of roots is on
+       the imaginary axis; and ``p(0) = det K``, zero when a real root is at 0): where the
+       cubic dips below :data:`DIP_FRACTION` of the smaller end value
+       inside the cell, the cell is split into ``REFINE_POINTS + 1`` sub-cells whose counts
+       are taken, and the test repeats on them, :data:`REFINE_LEVELS` deep. The earliest
+       unstable point found brackets the crossing.
+    3. **Locate.** The bracket is halved on the count until exactly one margin changes
+       sign across it with the count of a single crossing (2 roots for flutter, 1 for
+       divergence), then the Illinois variant of regula falsi finds that margin's root.
+
+    Guarantee and limits: every crossing that changes the number of unstable roots between
+    two grid points is found, and the first one of them is located, whatever the number of
+    crossings inside the cell. A hump (a root unstable only between two grid points) is
+    found when the margin's cubic model over the four nearest samples shows the dip, which
+    holds when the hump is wide against the grid step relative to how the margin bends; a
+    hump narrower than about a tenth of the step at the bottom of a margin that stays large
+    at every sample can be missed. The margins are in floating point: a root within about
+    ``1e-12`` (relative) of the axis is counted on either side.
     """
-    if not (np.isfinite(mach_min) and np.isfinite(mach_max) and 0 < mach_min < mach_max):
-        raise DomainError(f"flutter search needs 0 < mach_min < mach_max, found "
-                          f"{mach_min}, {mach_max}", quantity="flutter_mach_max")
-    if grid_points < 2:
-        raise DomainError("flutter grid needs at least 2 points", quantity="flutter_grid_points")
+    mach_min, mach_max, mach_step = float(mach_min), float(mach_max), float(mach_step)
+    _check_range(mach_min, mach_max, mach_step)
     b, n = system.batch, system.n_modes
-    grid = _grid(float(mach_min), float(mach_max), int(grid_points))
     if method == "auto":
         method = "hurwitz" if n <= HURWITZ_MAX_MODES else "eig"
     if method not in ("hurwitz", "eig"):
         raise DomainError(f"unknown flutter method {method!r}; available: auto, eig, hurwitz",
                           quantity="flutter_method")
-    if b == 1:
-        return _find_flutter_one(system, grid, method, xtol, maxiter, float(mach_min),
-                                 float(mach_max))
-    a0 = system._scaled(system._state_poly, mach_min)  # type: ignore[attr-defined]
-    if b <= 8 or n > HURWITZ_MAX_MODES:  # few systems (eigenvalues are cheaper) or many modes
-        unstable0 = np.linalg.eigvals(a0).real.max(axis=1) >= 0
-    else:
-        unstable0 = ~_routh_stable(_charpoly(a0))
-    lo, hi, flo, fhi, kind, nfev = _first_crossing(system, grid, method, "both")
+    grid = _grid(mach_min, mach_max, mach_step)
+    g = grid.size
+    count, flut, div, stop, nfev = _scan(system, grid, method)
+    unstable0 = count[0] > 0
+    has = (stop < g) & ~unstable0
+    # the bracket of each sample, a row of _BRACKET values
+    k1 = np.minimum(stop, g - 1)
+    k0 = np.maximum(k1 - 1, 0)
+    cols = np.arange(b)
+    brk = np.stack([grid[k0], grid[k1], count[k1, cols], flut[k0, cols], flut[k1, cols],
+                    div[k0, cols], div[k1, cols]], axis=1)
+    # the hump guard on each sample's stable stretch
+    flags = _dip_flags(flut.T) | _dip_flags(div.T)  # (B, G - 1)
+    flags &= np.arange(g - 1)[None, :] < (stop - 1)[:, None]
+    flags[unstable0] = False
+    kk, cc = np.nonzero(flags)
+    if kk.size:
+        s, found_brk, nf = _guard(system, kk, grid[cc], grid[cc + 1],
+                                  np.stack([flut[cc, kk], flut[cc + 1, kk]], axis=1),
+                                  np.stack([div[cc, kk], div[cc + 1, kk]], axis=1), method, 1)
+        nfev += nf
+        for i in np.unique(s):  # the earliest bracket of each sample
+            rows = found_brk[s == i]
+            row = rows[np.argmin(rows[:, 0])]
+            if not has[i] or row[0] < brk[i, 0]:
+                brk[i], has[i] = row, True
+    mach = np.full(b, np.nan)
+    kind = np.zeros(b, int)
+    idx = np.flatnonzero(has)
+    if idx.size:
+        root, k_idx, nf = _locate(system if idx.size == b else system.take(idx), brk[idx],
+                                  method, xtol, maxiter)
+        mach[idx], kind[idx] = root, k_idx
+        nfev += nf
+    status = np.where(unstable0, UNSTABLE_AT_START, np.where(has, FOUND, STABLE_TO_LIMIT))
+    return _finish(system, mach, kind, has, status, unstable0, nfev, mach_min, mach_max)
+
+
+def _locate(system: AeroelasticSystem, bracket: np.ndarray, method: str, xtol: float,
+            maxiter: int) -> tuple[np.ndarray, np.ndarray, int]:
+    """Root of the first crossing in each bracket (rows of :data:`_BRACKET` values).
+
+    The bracket is stable at its lower and unstable at its upper end. It is halved on the
+    count until one margin alone changes sign across it with the count of a single crossing,
+    then that margin's root is found (Illinois).
+    """
+    b = system.batch
+    lo, hi, c_hi, f_lo, f_hi, d_lo, d_hi = (bracket[:, j].copy() for j in range(7))
+    nfev = 0
+    for _ in range(200):
+        single_f = (f_hi <= 0) & (d_hi > 0) & (c_hi == 2)
+        single_d = (d_hi <= 0) & (f_hi > 0) & (c_hi == 1)
+        todo = np.flatnonzero(~(single_f | single_d) & (hi - lo > xtol * hi))
+        if todo.size == 0:
+            break
+        mid = 0.5 * (lo[todo] + hi[todo])
+        c, f, d = _evaluate(system.take(todo), mid, method)
+        nfev += 1
+        up = c > 0
+        hi[todo] = np.where(up, mid, hi[todo])
+        lo[todo] = np.where(up, lo[todo], mid)
+        c_hi[todo] = np.where(up, c, c_hi[todo])
+        f_hi[todo], d_hi[todo] = np.where(up, f, f_hi[todo]), np.where(up, d, d_hi[todo])
+        f_lo[todo], d_lo[todo] = np.where(up, f_lo[todo], f), np.where(up, d_lo[todo], d)
+    root = 0.5 * (lo + hi)  # brackets narrowed to xtol without a single-crossing sign change
+    kind = np.full(b, FLUTTER)
     refine = "orlando" if method == "hurwitz" and b <= ORLANDO_MAX_BATCH else method
-    mach = np.full(b, float(mach_max))
-    found = kind > NONE
-    for k in (FLUTTER, DIVERGENCE):
-        idx = np.flatnonzero(kind == k)
+    for k, sel, f0, f1 in ((FLUTTER, single_f, f_lo, f_hi), (DIVERGENCE, single_d, d_lo, d_hi)):
+        idx = np.flatnonzero(sel)
         if idx.size == 0:
             continue
         sub = system.take(idx)
 
         def func(m: np.ndarray, i: np.ndarray, sub: AeroelasticSystem = sub, k: int = k
                  ) -> np.ndarray:
-            f, d = _margins(sub if i.size == sub.batch else sub.take(i), m, refine)
+            _, f, d = _evaluate(sub if i.size == sub.batch else sub.take(i), m, refine)
             return f if k == FLUTTER else d
 
-        root, nf = _illinois(func, lo[idx], hi[idx], flo[idx], fhi[idx], xtol, maxiter)
-        mach[idx] = root
+        r, nf = _illinois(func, lo[idx], hi[idx], f0[idx], f1[idx], xtol, maxiter)
+        root[idx], kind[idx] = r, k
         nfev += nf
-    mach[unstable0] = mach_min
-    found |= unstable0
-    kind[unstable0 & (kind == NONE)] = FLUTTER
+    return root, kind, nfev
+
+
+def _finish(system: AeroelasticSystem, mach: np.ndarray, kind: np.ndarray, found: np.ndarray,
+            status: np.ndarray, unstable0: np.ndarray, nfev: int, mach_min: float,
+            mach_max: float) -> FlutterResult:
+    """The result with the critical root's frequency and the participating modes."""
+    b, n = system.omega.shape
     freq = np.full(b, np.nan)
     modes = np.full((b, 2), -1)
     part = np.full((b, n), np.nan)
@@ -557,179 +830,8 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
         amp /= amp.max(axis=1, keepdims=True)
         part[idx] = amp
         modes[idx] = np.sort(np.argsort(-amp, axis=1)[:, :2], axis=1) if n > 1 else 0
-    return FlutterResult(mach, freq, found, kind, modes, part, unstable0, nfev, float(mach_max))
-
-
-@lru_cache(maxsize=16)
-def _grid(mach_min: float, mach_max: float, points: int) -> np.ndarray:
-    """The bracketing grid (read-only: it is shared between calls)."""
-    grid = np.linspace(mach_min, mach_max, points)
-    grid.flags.writeable = False
-    return grid
-
-
-def _horner(poly: np.ndarray, mach: float | np.ndarray) -> np.ndarray:
-    """``sum_j M^j poly[j]`` of one system's matrix polynomial ``poly`` (T+1, m, m).
-
-    ``mach`` is a float (result (m, m)) or an array (G,) (result (G, m, m)); the operations of
-    :meth:`AeroelasticSystem._scaled` in the same order, so the matrices agree bit for bit
-    with those of the batched search.
-    """
-    m = mach[:, None, None] if isinstance(mach, np.ndarray) else mach
-    if poly.shape[0] == 1:
-        return np.broadcast_to(poly[0], np.shape(poly[0] * m)).copy()
-    out = poly[-1] * m
-    for j in range(poly.shape[0] - 2, 0, -1):
-        out += poly[j]
-        out *= m
-    out += poly[0]
-    return out
-
-
-def _eigvals_one(a: np.ndarray) -> np.ndarray:
-    """Eigenvalues (complex) of one real square matrix ``a``.
-
-    LAPACK ``dgeev`` called directly, the routine behind :func:`numpy.linalg.eigvals`,
-    without numpy's per-call checks and wrapping (measured on an 8x8 matrix: 24 against
-    35 us).
-
-    Raises
-    ------
-    numpy.linalg.LinAlgError
-        If ``a`` is not finite or the QR iteration does not converge (as numpy).
-
-    """
-    if not np.isfinite(a).all():
-        raise np.linalg.LinAlgError("Array must not contain infs or NaNs")
-    wr, wi, _, _, info = scipy.linalg.lapack.dgeev(a, compute_vl=0, compute_vr=0)
-    if info > 0:
-        raise np.linalg.LinAlgError("Eigenvalues did not converge")
-    return wr + 1j * wi
-
-
-def _routh_stable_one(coeffs: list[float]) -> bool:
-    """:func:`_routh_stable` of one polynomial, coefficients highest power first."""
-    row0 = coeffs[0::2]
-    row1 = coeffs[1::2]
-    row1 += [0.0] * (len(row0) - len(row1))
-    if not (row0[0] > 0 and (len(coeffs) == 1 or row1[0] > 0)):
-        return False
-    for _ in range(len(coeffs) - 2):
-        factor = row0[0] / row1[0]  # row1[0] > 0 here
-        row0, row1 = row1, [a - factor * b for a, b in zip(row0[1:], row1[1:], strict=True)]
-        row1.append(0.0)
-        if not row1[0] > 0:  # a zero (the singular case) or NaN is not stable
-            return False
-    return True
-
-
-def _ieee_ratio(p: float, q: float) -> float:
-    """``p / q`` of Python floats with the IEEE result (inf or NaN) where ``q`` is zero."""
-    if q != 0.0:
-        return p / q
-    if p == 0.0 or math.isnan(p):
-        return math.nan
-    return math.copysign(math.inf, p) * math.copysign(1.0, q)
-
-
-def _find_flutter_one(system: AeroelasticSystem, grid: np.ndarray, method: str, xtol: float,
-                      maxiter: int, mach_min: float, mach_max: float) -> FlutterResult:
-    """:func:`find_flutter` of a batch of one system, with Python floats for the scalars.
-
-    The steps of the batched search without its bookkeeping: the whole grid in one block
-    (:func:`_first_crossing`), then the Illinois steps (:func:`_illinois`: same updates and
-    stopping tests) on margins from the eigenvalues (Orlando's formula for the Hurwitz
-    method); the last decomposition, at the root, gives the critical eigenvalue
-    (:func:`_critical_root`).
-    """
-    n = system.n_modes
-    state = system._state_poly[:, 0]  # type: ignore[attr-defined]
-    stiff = system._stiff_poly[:, 0]  # type: ignore[attr-defined]
-
-    def margins(mach: float) -> tuple[float, float, np.ndarray, np.ndarray]:
-        a = _horner(state, mach)
-        lam = _eigvals_one(a)
-        if method == "hurwitz":
-            f, d = _orlando_margins(lam)
-            return float(f), float(d), a, lam
-        return -float(lam.real.max()), float(np.linalg.det(_horner(stiff, mach))), a, lam
-
-    ag = _horner(state, grid)  # (G, 2n, 2n); ag[0] is at mach_min
-    lam0: np.ndarray | None = None
-    if method == "hurwitz":
-        c = _charpoly(ag)
-        fl, dv = _hurwitz_last(c), c[:, -1]
-        # stability at the start from the polynomial at hand (Routh, as the large batches)
-        unstable0 = not _routh_stable_one(c[0].tolist())
-    else:
-        lam_grid = np.linalg.eigvals(ag)
-        fl, dv = -lam_grid.real.max(axis=1), np.linalg.det(_horner(stiff, grid))
-        lam0 = lam_grid[0]
-        unstable0 = bool(lam0.real.max() >= 0)
-    nfev = int(grid.size)
-    bad = (fl[1:] <= 0) | (dv[1:] <= 0)
-    t = int(np.argmax(bad)) if bad.size else 0
-    kind = NONE
-    mach = mach_max
-    last: tuple[float, np.ndarray, np.ndarray] | None = None
-    if bad.size and bad[t]:
-        pf, cf, pd, cd = float(fl[t]), float(fl[t + 1]), float(dv[t]), float(dv[t + 1])
-        hit_f, hit_d = cf <= 0, cd <= 0
-        # where both flipped in one interval, keep the one that flipped first (linear guess)
-        use_d = hit_d and (not hit_f or _ieee_ratio(pd, pd - cd) < _ieee_ratio(pf, pf - cf))
-        kind = DIVERGENCE if use_d else FLUTTER
-        lo, hi = float(grid[t]), float(grid[t + 1])
-        flo, fhi = (pd, cd) if use_d else (pf, cf)
-        ftol = 1e-3 * xtol * float(np.maximum(abs(flo), abs(fhi)))  # NaN-propagating max
-        x = 0.5 * (lo + hi)
-        side = 0
-        for _ in range(maxiter):
-            xa = hi - _ieee_ratio(fhi * (hi - lo), fhi - flo)
-            if not (math.isfinite(xa) and lo < xa < hi):
-                xa = 0.5 * (lo + hi)
-            step = abs(xa - x)
-            x = xa
-            f, d, a, lam = margins(xa)
-            last = (xa, a, lam)
-            fx = d if use_d else f
-            nfev += 1
-            pos = fx > 0  # root in (x, hi] when f(x) > 0, else in [lo, x]
-            if pos:
-                lo, fl_new, fh_new = xa, fx, fhi
-            else:
-                hi, fl_new, fh_new = xa, flo, fx
-            # Illinois: halve the value kept at an end point that survives twice in a row
-            fhi = 0.5 * fh_new if pos and side == 1 else fh_new
-            flo = 0.5 * fl_new if not pos and side == -1 else fl_new
-            side = 1 if pos else -1
-            if hi - lo <= xtol * hi or step <= xtol * xa or abs(fx) <= ftol:
-                break
-        mach = x
-    found = kind > NONE or unstable0
-    if unstable0:
-        mach = mach_min
-        kind = FLUTTER if kind == NONE else kind
-        last = (mach_min, ag[0], _eigvals_one(ag[0]) if lam0 is None else lam0)
-    freq = math.nan
-    modes = np.full((1, 2), -1)
-    part = np.full((1, n), np.nan)
-    if found:
-        if last is None or last[0] != mach:  # no Illinois step ended at the root
-            a = _horner(state, mach)
-            last = (mach, a, _eigvals_one(a))
-        _, a, lam = last
-        lc = complex(lam[int(np.argmax(lam.real))])  # in units of omega_1
-        # a real critical root is divergence (the eigenvalue margin cannot tell them apart)
-        if abs(lc.imag) <= 1e-6:
-            kind = DIVERGENCE
-        w = 0.0 if kind == DIVERGENCE else abs(lc.imag)
-        freq = w * float(system.omega[0, 0])
-        part = np.abs(_null_vector(a[None], np.array([w])))
-        part /= part.max(axis=1, keepdims=True)
-        modes = np.sort(np.argsort(-part, axis=1)[:, :2], axis=1) if n > 1 else \
-            np.zeros((1, 2), int)
-    return FlutterResult(np.array([mach]), np.array([freq]), np.array([found]),
-                         np.array([kind]), modes, part, np.array([unstable0]), nfev, mach_max)
+    return FlutterResult(mach, freq, found, kind, modes, part, unstable0, nfev, mach_max,
+                         status, mach_min)
 
 
 def _critical_root(system: AeroelasticSystem, a: np.ndarray, kind: np.ndarray) -> np.ndarray:
@@ -797,20 +899,33 @@ def _null_vector(a: np.ndarray, omega: np.ndarray) -> np.ndarray:
 
 
 def divergence_mach(system: AeroelasticSystem, *, mach_min: float = 1.0,
-                    mach_max: float = 30.0, grid_points: int = 30, xtol: float = 1e-12
-                    ) -> np.ndarray:
-    """Lowest Mach number where ``det(K_s + K_a(M)) = 0`` (static divergence); NaN if none."""
-    grid = np.linspace(mach_min, mach_max, int(grid_points))
-    lo, hi, flo, fhi, kind, _ = _first_crossing(system, grid, "eig", "divergence")
-    out = np.full(system.batch, np.nan)
-    idx = np.flatnonzero(kind == DIVERGENCE)
+                    mach_max: float = 30.0, mach_step: float = DEFAULT_MACH_STEP,
+                    xtol: float = 1e-12) -> np.ndarray:
+    """Lowest Mach number where ``det(K_s + K_a(M)) = 0`` (static divergence); NaN if none.
+
+    The first sign change of the determinant on the grid, refined by Illinois.
+    """
+    mach_min, mach_max, mach_step = float(mach_min), float(mach_max), float(mach_step)
+    _check_range(mach_min, mach_max, mach_step)
+    grid = _grid(mach_min, mach_max, mach_step)
+    b = system.batch
+    stiff = system._stiff_poly  # type: ignore[attr-defined]
+    dets = np.stack([np.linalg.det(system._scaled(stiff, m)) for m in grid])  # (G, B)
+    bad = dets[1:] <= 0
+    hit = bad.any(axis=0) & (dets[0] > 0)
+    t = np.argmax(bad, axis=0)
+    out = np.full(b, np.nan)
+    idx = np.flatnonzero(hit)
     if idx.size:
         sub = system.take(idx)
-        def func(m: np.ndarray, i: np.ndarray) -> np.ndarray:
-            return _margins(sub if i.size == sub.batch else sub.take(i), m, "eig")[1]
 
-        root, _ = _illinois(func, lo[idx], hi[idx], flo[idx], fhi[idx], xtol, 100)
-        out[idx] = root
+        def func(m: np.ndarray, i: np.ndarray) -> np.ndarray:
+            s = sub if i.size == sub.batch else sub.take(i)
+            return np.linalg.det(s._scaled(s._stiff_poly, m))  # type: ignore[attr-defined]
+
+        ti = t[idx]
+        out[idx], _ = _illinois(func, grid[ti], grid[ti + 1], dets[ti, idx],
+                                dets[ti + 1, idx], xtol, 100)
     return out
 
 
@@ -844,24 +959,42 @@ def track_modes(system: AeroelasticSystem, mach: np.ndarray) -> np.ndarray:
     return out
 
 
+def flutter_system(ctx: AnalysisContext) -> AeroelasticSystem:
+    """The aeroelastic system of the context's designs at the flight altitude.
+
+    Modes ``[options].flutter_modes``, piston theory of order ``piston_order`` and modal
+    damping ratio ``flutter_damping``.
+    """
+    opts = ctx.options
+    air = ctx.air()
+    return AeroelasticSystem.from_model(ctx.model, ctx.modes(int(opts["flutter_modes"])),
+                                        air.density, air.speed_of_sound,
+                                        order=int(opts["piston_order"]), gamma=air.gamma,
+                                        damping_ratio=float(opts["flutter_damping"]))
+
+
+def flutter_search_options(options: Mapping[str, Any]) -> dict[str, Any]:
+    """Keyword arguments of :func:`find_flutter` from a problem's ``[options]``."""
+    return {"mach_min": float(options["flutter_mach_min"]),
+            "mach_max": float(options["flutter_mach_max"]),
+            "mach_step": float(options["flutter_mach_step"]),
+            "method": str(options["flutter_method"])}
+
+
 @register_analysis("flutter", requires=("modal",),
                    responses={"flutter_mach": "dimensionless", "flutter_frequency": "rad/s",
                               "flutter_found": "dimensionless",
+                              "flutter_status": "dimensionless",
                               "flutter_modes": "dimensionless"})
 def flutter_analysis(ctx: AnalysisContext) -> dict[str, np.ndarray]:
-    """Flutter Mach number at the flight altitude of ``[flight]``."""
-    opts = ctx.options
-    air = ctx.air()
-    n = int(opts.get("flutter_modes", 4))
-    system = AeroelasticSystem.from_model(ctx.model, ctx.modes(n), air.density,
-                                          air.speed_of_sound,
-                                          order=int(opts.get("piston_order", 2)),
-                                          gamma=air.gamma,
-                                          damping_ratio=float(opts.get("structural_damping", 0.0)))
-    res = find_flutter(system, mach_min=float(opts.get("flutter_mach_min", 1.0)),
-                       mach_max=float(opts.get("flutter_mach_max", 30.0)),
-                       grid_points=int(opts.get("flutter_grid_points", 30)),
-                       method=str(opts.get("flutter_method", "auto")))
+    """Flutter Mach number at the flight altitude of ``[flight]``.
+
+    ``flutter_mach`` is NaN where the search found no loss of stability inside its range
+    (``flutter_status``: :data:`STABLE_TO_LIMIT` or :data:`UNSTABLE_AT_START`).
+    """
+    system = flutter_system(ctx)
+    res = find_flutter(system, **flutter_search_options(ctx.options))
     ctx.store["flutter"] = res
     return {"flutter_mach": res.mach, "flutter_frequency": res.frequency,
-            "flutter_found": res.found, "flutter_modes": res.modes}
+            "flutter_found": res.found, "flutter_status": res.status,
+            "flutter_modes": res.modes}

@@ -69,7 +69,8 @@ def test_design_as_mapping_and_purity(problem):
 def test_options_override(problem):
     first = fw.analyze(problem, analyses=CORE, options={"piston_order": 1})
     assert not first["flutter_found"][0]
-    assert first["flutter_mach"][0] == problem.options["flutter_mach_max"]
+    # no number at the range end: NaN, and the status says stable up to the limit
+    assert np.isnan(first["flutter_mach"][0]) and first["flutter_status"][0] == 1
     thin = fw.analyze(problem, analyses=("modal",), options={"section_model": "thin_wall"})
     assert thin["frequencies"][0, 0] == pytest.approx(30.22, rel=2e-3)  # PHYSICS measurement
 

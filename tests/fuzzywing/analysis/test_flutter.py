@@ -11,6 +11,8 @@ import fuzzywing as fw
 from fuzzywing.analysis.flutter import (
     DIVERGENCE,
     FLUTTER,
+    STABLE_TO_LIMIT,
+    UNSTABLE_AT_START,
     AeroelasticSystem,
     divergence_mach,
     find_flutter,
@@ -133,7 +135,8 @@ def test_first_order_coincident_axes_no_flutter():
     # centre at mid-chord has no bending-torsion coupling: no flutter at any Mach number
     ts = TypicalSection(d=0.0)
     res = find_flutter(system_of(ts, order=1), mach_max=60.0)
-    assert not res.found[0] and res.mach[0] == 60.0 and np.isnan(res.frequency[0])
+    assert not res.found[0] and np.isnan(res.mach[0]) and np.isnan(res.frequency[0])
+    assert res.status[0] == STABLE_TO_LIMIT and "up to the search limit" in res.message(0)
     assert res.kind[0] == 0 and np.all(res.modes[0] == -1)
 
 
@@ -158,7 +161,8 @@ def test_beam_first_order_has_no_flutter(beam_system):
     # the double wedge's elastic axis, centroid and first-order AC coincide at mid-chord
     system, _ = beam_system(order=1)
     res = find_flutter(system, mach_max=30.0)
-    assert not res.found[0] and res.mach[0] == res.mach_limit == 30.0
+    assert not res.found[0] and np.isnan(res.mach[0]) and res.mach_limit == 30.0
+    assert res.status[0] == STABLE_TO_LIMIT
 
 
 def test_beam_flutter_hurwitz_equals_eig_and_coalescence(beam_system):
@@ -179,7 +183,7 @@ def test_beam_flutter_hurwitz_equals_eig_and_coalescence(beam_system):
 
 def test_beam_flutter_converges_with_grid_and_modes(beam_system):
     system, _ = beam_system()
-    machs = [find_flutter(system, grid_points=g).mach[0] for g in (8, 30, 120)]
+    machs = [find_flutter(system, mach_step=h).mach[0] for h in (2.0, 0.25, 0.05)]
     np.testing.assert_allclose(machs, machs[1], rtol=1e-8)  # the root, not the grid, decides
     by_modes = [find_flutter(beam_system(n=n)[0]).mach[0] for n in (2, 4, 6, 8)]
     diffs = np.abs(np.diff(by_modes))
@@ -189,7 +193,8 @@ def test_beam_flutter_converges_with_grid_and_modes(beam_system):
 def test_beam_no_flutter_below_limit_is_a_flag(beam_system):
     system, _ = beam_system()
     res = find_flutter(system, mach_max=5.0)
-    assert not res.found[0] and res.mach[0] == 5.0 and np.isnan(res.frequency[0])
+    assert not res.found[0] and np.isnan(res.mach[0]) and np.isnan(res.frequency[0])
+    assert res.status[0] == STABLE_TO_LIMIT
 
 
 def test_structural_damping_delays_flutter(beam_system):
@@ -230,13 +235,14 @@ def test_divergence_reported_when_first(beam_system):
 
 
 def test_routh_test_agrees_with_eigenvalues():
-    from fuzzywing.analysis.flutter import _charpoly, _routh_stable
+    from fuzzywing.analysis.flutter import _charpoly, _routh_count
 
     rng = np.random.default_rng(11)
     a = rng.normal(size=(2000, 8, 8)) - 2.5 * np.eye(8)
-    stable = np.linalg.eigvals(a).real.max(axis=1) < 0
-    assert 0.2 < stable.mean() < 0.8  # both outcomes are exercised
-    np.testing.assert_array_equal(_routh_stable(_charpoly(a)), stable)
+    unstable = (np.linalg.eigvals(a).real >= 0).sum(axis=1)
+    assert 0.2 < (unstable == 0).mean() < 0.8  # both outcomes are exercised
+    assert len(set(unstable)) >= 4  # and several counts of unstable roots
+    np.testing.assert_array_equal(_routh_count(_charpoly(a)), unstable)
 
 
 def test_batched_search_equals_single(beam_system):
@@ -335,6 +341,8 @@ def test_beam_flutter_agrees_with_analytic_mode_galerkin_model():
     # trapezoidal span integrals and an eigenvalue scan refined by brentq
     problem = fw.load_problem("example1")
     r = fw.analyze(problem, analyses=("flutter",))
+    zeta = problem.options["flutter_damping"]
+    assert zeta > 0  # the damped case: the modal damping term is part of the comparison
     from fuzzywing.structure import build_model
 
     params = {k: np.atleast_1d(float(v.value)) for k, v in problem.params.items()}
@@ -375,7 +383,8 @@ def test_beam_flutter_agrees_with_analytic_mode_galerkin_model():
                     c * hk * hl + e * (hk * tl + tk * hl) + c**3 / 12 * tk * tl, y)
                 ka[k, l_] = 2 * rho * a * u * np.trapezoid(-c * hk * tl - e * tk * tl, y)
         kk = np.diag(omega**2) + ka
-        return np.block([[np.zeros((n, n)), np.eye(n)], [-kk, -da]])
+        dd = np.diag(2 * zeta * omega) + da  # modal damping D_s = 2 zeta omega
+        return np.block([[np.zeros((n, n)), np.eye(n)], [-kk, -dd]])
 
     def growth(mach):
         return np.linalg.eigvals(state(mach)).real.max()
@@ -418,12 +427,12 @@ def _flutter_cases(beam_system):
     return [(system, {}), (damped, {}), (six, {}), (eight, {}), (system, {"method": "eig"}),
             (system, {"mach_max": 5.0}),  # no flutter below the limit
             (system, {"mach_min": 12.0}),  # already unstable at the start
-            (system, {"grid_points": 3}), (diverging, {"mach_max": 40.0})]
+            (system, {"mach_step": 5.0}), (diverging, {"mach_max": 40.0})]
 
 
 def test_single_system_path_equals_batched_paths(beam_system):
-    # a batch of one takes its own scalar path; batches of 2-3 the batched search with the same
-    # (eigenvalue) margins in the root finder, larger batches the characteristic polynomial
+    # batches of up to ORLANDO_MAX_BATCH count and bracket from the eigenvalues, larger ones
+    # from the characteristic polynomial (Routh's array and the Hurwitz determinant)
     from fuzzywing.analysis.flutter import ORLANDO_MAX_BATCH
 
     for system, kw in _flutter_cases(beam_system):
@@ -437,17 +446,19 @@ def test_single_system_path_equals_batched_paths(beam_system):
             np.testing.assert_allclose(many.mach, one.mach[0], rtol=rtol)
             np.testing.assert_allclose(many.frequency, one.frequency[0], rtol=max(rtol, 1e-7))
             assert many.mach_limit == one.mach_limit
-            if size <= ORLANDO_MAX_BATCH:  # the same arithmetic: the same steps
-                assert many.nfev == one.nfev
+            np.testing.assert_array_equal(many.status, np.repeat(one.status, size))
 
 
 def test_single_system_outcomes(beam_system):
     cases = {i: find_flutter(s, **kw) for i, (s, kw) in enumerate(_flutter_cases(beam_system))}
     assert cases[0].found[0] and cases[0].kind[0] == FLUTTER and not cases[0].unstable_at_start[0]
     assert cases[1].mach[0] > cases[0].mach[0]  # damping delays flutter
-    assert not cases[5].found[0] and cases[5].mach[0] == 5.0 and np.isnan(cases[5].frequency[0])
+    assert not cases[5].found[0] and np.isnan(cases[5].mach[0])
+    assert np.isnan(cases[5].frequency[0]) and cases[5].status[0] == STABLE_TO_LIMIT
     assert np.all(cases[5].modes == -1) and np.all(np.isnan(cases[5].participation))
-    assert cases[6].unstable_at_start[0] and cases[6].found[0] and cases[6].mach[0] == 12.0
-    assert cases[6].frequency[0] > 0
+    # unstable at the start of the range: reported as such, never as a number at the range end
+    assert cases[6].unstable_at_start[0] and not cases[6].found[0]
+    assert np.isnan(cases[6].mach[0]) and cases[6].status[0] == UNSTABLE_AT_START
+    assert "already unstable" in cases[6].message(0)
     assert cases[8].kind[0] == DIVERGENCE and cases[8].frequency[0] == 0.0
     np.testing.assert_allclose(cases[7].mach, cases[0].mach, rtol=1e-8)  # coarse grid, same root

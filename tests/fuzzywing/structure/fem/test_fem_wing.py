@@ -327,14 +327,12 @@ def test_example2_file_sets_the_common_flutter_and_trim_options(tmp_path):
 
     text = (files("fuzzywing") / "problems" / "example2.toml").read_text()
     assert "\n[options]\n" in text
-    extra = ('flutter_method = "eig"\nflutter_grid_points = 12\nflutter_mach_min = 1.2\n'
-             "trim_inertia_relief = true\n")
+    extra = 'flutter_method = "eig"\nflutter_mach_min = 1.2\ntrim_inertia_relief = true\n'
     path = tmp_path / "ex2.toml"
     path.write_text(text.replace("\n[options]\n", "\n[options]\n" + extra, 1))
     p = fuzzywing.load_problem(path)
-    assert (p.options["flutter_method"], p.options["flutter_grid_points"],
-            p.options["flutter_mach_min"], p.options["trim_inertia_relief"]) == ("eig", 12, 1.2,
-                                                                                True)
+    assert (p.options["flutter_method"], p.options["flutter_mach_min"],
+            p.options["trim_inertia_relief"]) == ("eig", 1.2, True)
     # a beam-only option stays rejected in an FE problem
     path.write_text(text.replace("\n[options]\n", "\n[options]\nbeam_elements = 8\n", 1))
     with pytest.raises(ProblemFileError, match="beam_elements"):
