@@ -93,6 +93,9 @@ def main(argv: list[str] | None = None) -> int:
         methods[name] = {k: s[k] for k in ("x", "flutter_mach", "constraints", "feasible",
                                            "nit", "nfev", "seconds", "success", "message",
                                            "active", "check")}
+    for name, res in results.items():
+        methods[name]["check"] = {**(methods[name]["check"] or {}),
+                                  "flutter_dense_scan": dense_scan_check(problem, res.x)}
     summary = {
         "example": int(args.example), "problem": problem.name, "quick": args.quick,
         "methods": methods, "seconds": round(time.perf_counter() - t0, 3),
@@ -104,6 +107,31 @@ def main(argv: list[str] | None = None) -> int:
     print(json.dumps({k: {"flutter_mach": v["flutter_mach"], "feasible": v["feasible"],
                           "seconds": v["seconds"]} for k, v in methods.items()}, indent=2))
     return 0
+
+
+def dense_scan_check(problem: fuzzywing.Problem, x: np.ndarray) -> dict[str, float]:
+    """The optimum's flutter Mach number at nominal data by a 900-point eigenvalue scan.
+
+    An independent re-check of the search that the optimizer used (another method: the
+    eigenvalues on a dense grid refined by Brent's method, no Routh count or Hurwitz margins);
+    ``x`` [SI] is the design (for a box, its midpoint).
+    """
+    from fuzzywing.analysis.flutter import flutter_mach_by_scan, flutter_system
+    from fuzzywing.analysis.registry import AnalysisContext
+    from fuzzywing.kernel import _params, _prepared
+    from fuzzywing.structure import build_model
+
+    xs = np.asarray(x, float).reshape(1, -1)
+    params, _ = _params(problem, None, 1, _prepared(problem))
+    ctx = AnalysisContext(problem, build_model(problem, xs, params), xs, params,
+                          problem.options)
+    opts = problem.options
+    scan = flutter_mach_by_scan(flutter_system(ctx), mach_min=opts["flutter_mach_min"],
+                                mach_max=opts["flutter_mach_max"], points=900)[0]
+    search = fuzzywing.analyze(problem, xs, analyses=("flutter",))["flutter_mach"][0]
+    return {"design": "nominal data at the design (a box's midpoint)", "points": 900,
+            "dense_scan": float(scan), "search": float(search),
+            "relative_difference": float(abs(search - scan) / scan)}
 
 
 if __name__ == "__main__":

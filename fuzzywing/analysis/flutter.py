@@ -56,6 +56,7 @@ __all__ = [
     "FlutterResult",
     "divergence_mach",
     "find_flutter",
+    "flutter_mach_by_scan",
     "flutter_search_options",
     "flutter_system",
     "track_modes",
@@ -926,6 +927,34 @@ def divergence_mach(system: AeroelasticSystem, *, mach_min: float = 1.0,
         ti = t[idx]
         out[idx], _ = _illinois(func, grid[ti], grid[ti + 1], dets[ti, idx],
                                 dets[ti + 1, idx], xtol, 100)
+    return out
+
+
+def flutter_mach_by_scan(system: AeroelasticSystem, *, mach_min: float = 1.0,
+                         mach_max: float = 30.0, points: int = 900) -> np.ndarray:
+    """First loss of stability by a dense eigenvalue scan: an independent check of the search.
+
+    The largest real part of the eigenvalues of the state matrix on ``points`` uniformly spaced
+    Mach numbers, its first non-negative value refined by Brent's method on that largest real
+    part. It shares neither the Routh count, the Hurwitz margins nor the hump guard with
+    :func:`find_flutter`; it misses a hump narrower than its grid spacing. NaN where the scan
+    finds no unstable point or the first point is unstable [-].
+    """
+    grid = np.linspace(float(mach_min), float(mach_max), int(points))
+    growth = np.stack([np.linalg.eigvals(system.state_matrix(m)).real.max(axis=1)
+                       for m in grid])  # (G, B)
+    out = np.full(system.batch, np.nan)
+    for i in range(system.batch):
+        bad = np.flatnonzero(growth[:, i] >= 0)
+        if bad.size == 0 or bad[0] == 0:
+            continue
+        one = system.take(np.array([i]))
+
+        def largest_real(m: float, one: AeroelasticSystem = one) -> float:
+            return float(np.linalg.eigvals(one.state_matrix(m)).real.max())
+
+        out[i] = scipy.optimize.brentq(largest_real, grid[bad[0] - 1], grid[bad[0]],
+                                       xtol=1e-12)
     return out
 
 
