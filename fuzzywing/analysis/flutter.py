@@ -40,6 +40,7 @@ from functools import lru_cache
 from typing import Any
 
 import numpy as np
+import scipy.linalg.lapack
 import scipy.optimize
 
 from fuzzywing.aero.piston import PistonMatrices, generalized_matrices
@@ -477,6 +478,57 @@ def _illinois(func: Callable[[np.ndarray, np.ndarray], np.ndarray], lo: np.ndarr
     return x, nfev
 
 
+def _orlando_one(system: AeroelasticSystem, kind: int) -> Callable[[float], float]:
+    """The Orlando margin of kind ``kind`` of a one-system batch as a function of ``M``.
+
+    One LAPACK ``dgeev`` call per evaluation on the matrix of :meth:`_scaled`, without numpy's
+    per-call wrapping (the root finder of a single design makes several in a row).
+    """
+    poly = system._state_poly  # type: ignore[attr-defined]
+
+    def margin(mach: float) -> float:
+        a = system._scaled(poly, mach)[0]
+        if not np.isfinite(a).all():
+            return math.nan
+        wr, wi, _, _, info = scipy.linalg.lapack.dgeev(a, compute_vl=0, compute_vr=0)
+        if info > 0:
+            raise np.linalg.LinAlgError("eigenvalues did not converge")
+        f, d = _orlando_margins((wr + 1j * wi)[None])
+        return float(f[0] if kind == FLUTTER else d[0])
+
+    return margin
+
+
+def _illinois_one(func: Callable[[float], float], lo: float, hi: float, flo: float,
+                  fhi: float, xtol: float, maxiter: int) -> tuple[float, int]:
+    """:func:`_illinois` of one bracket, on Python floats (the same updates and tests)."""
+    ftol = 1e-3 * xtol * max(abs(flo), abs(fhi))
+    side = 0
+    x = 0.5 * (lo + hi)
+    nfev = 0
+    for _ in range(maxiter):
+        den = fhi - flo
+        xa = hi - fhi * (hi - lo) / den if den != 0.0 else math.nan
+        if not (math.isfinite(xa) and lo < xa < hi):
+            xa = 0.5 * (lo + hi)
+        step = abs(xa - x)
+        x = xa
+        fx = func(xa)
+        nfev += 1
+        pos = fx > 0  # root in (x, hi] when f(x) > 0, else in [lo, x]
+        if pos:
+            lo, fl, fh = xa, fx, fhi
+        else:
+            hi, fl, fh = xa, flo, fx
+        # Illinois: halve the value kept at an end point that survives twice in a row
+        fhi = 0.5 * fh if pos and side == 1 else fh
+        flo = 0.5 * fl if not pos and side == -1 else fl
+        side = 1 if pos else -1
+        if hi - lo <= xtol * hi or step <= xtol * xa or abs(fx) <= ftol:
+            break
+    return x, nfev
+
+
 #: The columns of a bracket's row: its ends, the count at the upper end and both margins at
 #: both ends.
 _BRACKET = ("lo", "hi", "count_hi", "flutter_lo", "flutter_hi", "divergence_lo",
@@ -607,7 +659,7 @@ def _guard(system: AeroelasticSystem, sample: np.ndarray, xlo: np.ndarray, xhi: 
     out = [(sample[h], np.stack([xs[h, j - 1], xs[h, j], c[h, j - 1], seq_f[h, j - 1],
                                  seq_f[h, j], seq_d[h, j - 1], seq_d[h, j]], axis=1))]
     if level < REFINE_LEVELS:
-        flags = _dip_flags(seq_f) | _dip_flags(seq_d)  # (P, r + 1) sub-cells
+        flags = _dip_flags(np.stack([seq_f, seq_d])).any(axis=0)  # (P, r + 1) sub-cells
         flags &= np.arange(r + 1)[None, :] < (first - 1)[:, None]  # both ends stable
         kk, cc = np.nonzero(flags)
         if kk.size:
@@ -737,7 +789,7 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
     brk = np.stack([grid[k0], grid[k1], count[k1, cols], flut[k0, cols], flut[k1, cols],
                     div[k0, cols], div[k1, cols]], axis=1)
     # the hump guard on each sample's stable stretch
-    flags = _dip_flags(flut.T) | _dip_flags(div.T)  # (B, G - 1)
+    flags = _dip_flags(np.stack([flut.T, div.T])).any(axis=0)  # (B, G - 1)
     flags &= np.arange(g - 1)[None, :] < (stop - 1)[:, None]
     flags[unstable0] = False
     kk, cc = np.nonzero(flags)
@@ -795,6 +847,12 @@ def _locate(system: AeroelasticSystem, bracket: np.ndarray, method: str, xtol: f
     for k, sel, f0, f1 in ((FLUTTER, single_f, f_lo, f_hi), (DIVERGENCE, single_d, d_lo, d_hi)):
         idx = np.flatnonzero(sel)
         if idx.size == 0:
+            continue
+        if b == 1 and refine == "orlando":  # one system: the same steps on Python floats
+            r1, nf = _illinois_one(_orlando_one(system, k), float(lo[0]), float(hi[0]),
+                                   float(f0[0]), float(f1[0]), xtol, maxiter)
+            root[0], kind[0] = r1, k
+            nfev += nf
             continue
         sub = system.take(idx)
 
