@@ -212,9 +212,13 @@ def test_example2_reported_optimum_takes_the_first_crossing():
     assert r["flutter_mach"][0] == pytest.approx(dense_scan(system, points=3000)[0], rel=1e-6)
 
 
+@pytest.mark.parametrize("damping", [None, 0.0])  # the problem's default, and undamped
 @pytest.mark.parametrize("name", ["example1", "example2"])
-def test_random_designs_match_a_dense_eigenvalue_scan(name):
+def test_random_designs_match_a_dense_eigenvalue_scan(name, damping):
     problem = fw.load_problem(name)
+    if damping is not None:  # undamped, the hump modes of Example 2 are there to be missed
+        problem = dataclasses.replace(problem,
+                                      options={**problem.options, "flutter_damping": damping})
     d = problem.design
     rng = np.random.default_rng(2026)
     x = d.lower + (d.upper - d.lower) * rng.uniform(size=(200, len(d)))
