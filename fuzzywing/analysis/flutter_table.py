@@ -22,9 +22,8 @@ prints them.
 from __future__ import annotations
 
 import dataclasses
+import io
 import math
-import os
-import tempfile
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -41,6 +40,7 @@ from fuzzywing.analysis.flutter import (
 )
 from fuzzywing.analysis.registry import AnalysisContext
 from fuzzywing.exceptions import DomainError, FuzzyWingError
+from fuzzywing.io import atomic_write_bytes
 from fuzzywing.kernel import _design, _load_analyses, _params, _prepared
 from fuzzywing.problem import Problem
 from fuzzywing.structure import build_model
@@ -557,14 +557,7 @@ def _draw(fig: Figure, summary: FlutterSummary, quantity: str, prefix: str) -> N
 
 
 def _save_atomic(fig: Figure, path: Path) -> None:
-    """Save ``fig`` as PNG at ``path`` through a temporary file of the same directory."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}-", suffix=".png", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fig.savefig(fh, format="png", dpi=110)
-        # mkstemp makes the file private (0600); a picture is for everyone to read
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    """Save ``fig`` as PNG at ``path`` atomically (:func:`fuzzywing.io.atomic_write_bytes`)."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    atomic_write_bytes(path, buf.getvalue())
