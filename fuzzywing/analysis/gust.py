@@ -1,6 +1,6 @@
 r"""Gust encounter: discrete 1-cosine gust and the power-spectral (von Karman) approach.
 
-Model (paper Tables 1 and 3; PHYSICS.md "Dynamic load cases")
+Model (paper Tables 1 and 3; docs/loads.md)
 --------------------------------------------------------------
 The gust condition of both examples (508 ft/s at 24,993.6 ft) is subsonic, Mach ~0.50 in the
 standard atmosphere, so piston theory does not apply. The wing is the rigid plunge ``h`` of the

@@ -1,6 +1,6 @@
 r"""Landing impact: an airplane descending at the sink velocity onto a nonlinear tire.
 
-Model (paper Tables 1 and 3; PHYSICS.md "Dynamic load cases")
+Model (paper Tables 1 and 3; docs/loads.md)
 --------------------------------------------------------------
 One main gear carries its share of the airplane (a half-airplane model: one wing, one main gear).
 The generalized coordinates are the rigid heave ``z`` of the sprung mass and ``n`` mass-normalized

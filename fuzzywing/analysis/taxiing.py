@@ -1,6 +1,6 @@
 """Taxiing: the airplane rolling at constant speed over a runway profile on its main and nose gear.
 
-Model (paper Tables 1 and 3; PHYSICS.md "Dynamic load cases")
+Model (paper Tables 1 and 3; docs/loads.md)
 --------------------------------------------------------------
 A half-airplane model: one wing with its main gear, and the share of the nose gear that the
 caller passes (half of it for a symmetric airplane). Generalized coordinates:
