@@ -320,12 +320,24 @@ def _charpoly(a: np.ndarray) -> np.ndarray:
     return coeffs
 
 
-def _routh_count(coeffs: np.ndarray) -> np.ndarray:
-    """Number of roots in the closed right half plane of polynomials (B, N+1), leading > 0.
+def _routh(coeffs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unstable-root count and last Hurwitz determinant of polynomials (B, N+1), leading > 0.
 
-    Routh's theorem: the number of sign changes in the first column of the Routh array. A zero
-    (or NaN) in the first column, the singular case, gives ``-1``: the caller counts those
-    samples from their eigenvalues.
+    Routh's theorem: the number of roots in the closed right half plane is the number of sign
+    changes in the first column ``r_0, r_1, ..., r_N`` of the Routh array. The array is the
+    elimination of the Hurwitz matrix, so its first column also gives the Hurwitz determinants
+    ``Delta_k = r_1 r_2 ... r_k`` for a monic polynomial (Gantmacher, *Theory of Matrices* II,
+    Ch. XV); ``Delta_{N-1}``, zero exactly when two roots sum to zero (a pair on the imaginary
+    axis), comes with the count at no extra cost. A zero (or NaN) in the first column, the
+    singular case, gives the count ``-1``: the caller counts those samples from their
+    eigenvalues.
+
+    Returns
+    -------
+    count : numpy.ndarray of int, shape (B,)
+    delta : numpy.ndarray, shape (B,)
+        ``Delta_{N-1}`` (of ``coeffs / coeffs[:, :1]``).
+
     """
     b, n1 = coeffs.shape
     w = (n1 + 1) // 2
@@ -348,22 +360,8 @@ def _routh_count(coeffs: np.ndarray) -> np.ndarray:
     count = np.add.reduce(pos[1:] != pos[:-1], axis=0).astype(int)
     singular = ~(np.isfinite(first) & (first != 0)).all(axis=0)
     count[singular] = -1
-    return count
-
-
-@lru_cache(maxsize=8)
-def _hurwitz_index(n: int) -> np.ndarray:
-    """Index into ``[a_0 .. a_n, 0]`` of the entries of the leading (n-1) Hurwitz matrix."""
-    i, j = np.indices((n - 1, n - 1))
-    k = 2 * j - i + 1  # H_ij = a_(2j - i + 1), zero outside 0..n (0-based i, j)
-    return np.where((k >= 0) & (k <= n), k, n + 1)
-
-
-def _hurwitz_last(coeffs: np.ndarray) -> np.ndarray:
-    """Return the Hurwitz determinant ``Delta_{N-1}`` of polynomials with coefficients (B, N+1)."""
-    b, n1 = coeffs.shape
-    padded = np.concatenate([coeffs, np.zeros((b, 1))], axis=1)
-    return np.linalg.det(padded[:, _hurwitz_index(n1 - 1)])
+    delta = np.multiply.reduce(first[1:n1 - 1], axis=0) / first[0] ** (n1 - 2)
+    return count, delta
 
 
 @lru_cache(maxsize=8)
@@ -379,8 +377,8 @@ def _orlando_margins(lam: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     Orlando's formula: the last Hurwitz determinant of a monic polynomial of degree ``N`` is
     ``Delta_{N-1} = (-1)^(N(N-1)/2) prod_{i<j} (lambda_i + lambda_j)`` (Gantmacher, *Theory
     of Matrices* II, Ch. XV), and ``p(0) = prod(-lambda_i)``. The same functions as
-    ``_hurwitz_last(_charpoly(a))`` and ``_charpoly(a)[:, -1]`` up to rounding, from one
-    eigenvalue decomposition instead of the polynomial's ``N`` matrix products.
+    :func:`_routh`'s and ``_charpoly(a)[:, -1]`` up to rounding, from one eigenvalue
+    decomposition instead of the polynomial's ``N`` matrix products.
 
     Returns
     -------
@@ -417,11 +415,13 @@ def _evaluate(system: AeroelasticSystem, mach: np.ndarray | float, method: str
         method = "orlando"  # the same count and margins, from one LAPACK call
     if method == "hurwitz":
         c = _charpoly(a)
-        count = _routh_count(c)
-        bad = count < 0
-        if bad.any():  # the singular case of Routh's array: count the eigenvalues
-            count[bad] = (np.linalg.eigvals(a[bad]).real >= 0).sum(axis=1)
-        return count, _hurwitz_last(c), c[:, -1]
+        count, delta = _routh(c)
+        bad = np.flatnonzero(count < 0)
+        if bad.size:  # the singular case of Routh's array: the same from the eigenvalues
+            lam = np.linalg.eigvals(a[bad])
+            count[bad] = (lam.real >= 0).sum(axis=1)
+            delta[bad] = _orlando_margins(lam)[0]
+        return count, delta, c[:, -1]
     lam = np.linalg.eigvals(a)
     count = (lam.real >= 0).sum(axis=1)
     if method == "orlando":
@@ -575,12 +575,11 @@ def _dip_flags(values: np.ndarray) -> np.ndarray:
     if s < 4:
         return np.zeros(values.shape[:-1] + (cells,), bool)
     w = _cubic_weights(7)
-    # windows of four samples around each cell: cell k uses k-1..k+2, clipped at the ends
-    start = np.clip(np.arange(cells) - 1, 0, s - 4)
-    which = np.where(np.arange(cells) == 0, 1, np.where(np.arange(cells) == cells - 1, 2, 0))
-    which = np.where(start == np.arange(cells) - 1, 0, which)
-    win = np.stack([values[..., start + j] for j in range(4)], axis=-1)  # (..., cells, 4)
-    model = np.einsum("cpj,...cj->...cp", w[which], win)  # (..., cells, 7)
+    # windows of four samples: cell k uses k-1..k+2, the first and the last cells the window at
+    # their end of the sequence
+    win = np.lib.stride_tricks.sliding_window_view(values, 4, axis=-1)  # (..., S-3, 4)
+    model = np.concatenate([win[..., :1, :] @ w[1].T, win @ w[0].T, win[..., -1:, :] @ w[2].T],
+                           axis=-2)  # (..., S-1, 7)
     ends = np.minimum(values[..., :-1], values[..., 1:])
     low = model.min(axis=-1)
     return (low < DIP_FRACTION * ends) | ~np.isfinite(low)

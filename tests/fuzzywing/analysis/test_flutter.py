@@ -87,6 +87,20 @@ def system_of(model, order=2, zeta=0.0, n=None):
                                         order=order, gamma=GAMMA, damping_ratio=zeta)
 
 
+def hurwitz_last(coeffs):
+    """Delta_{N-1}: the determinant of the leading (N-1) x (N-1) Hurwitz matrix (B, N+1).
+
+    H_ij = a_(2j - i + 1) (0-based, zero outside 0..N), Hurwitz's definition (Gantmacher,
+    *Theory of Matrices* II, Ch. XV), evaluated by LU (numpy.linalg.det).
+    """
+    b, n1 = coeffs.shape
+    n = n1 - 1
+    i, j = np.indices((n - 1, n - 1))
+    k = 2 * j - i + 1
+    padded = np.concatenate([coeffs, np.zeros((b, 1))], axis=1)
+    return np.linalg.det(padded[:, np.where((k >= 0) & (k <= n), k, n + 1)])
+
+
 def hand_state_matrix(ts, mach, order):
     """State matrix in (h, alpha) from the chord integrals of piston theory worked by hand.
 
@@ -235,14 +249,19 @@ def test_divergence_reported_when_first(beam_system):
 
 
 def test_routh_test_agrees_with_eigenvalues():
-    from fuzzywing.analysis.flutter import _charpoly, _routh_count
+    from fuzzywing.analysis.flutter import _charpoly, _routh
 
     rng = np.random.default_rng(11)
     a = rng.normal(size=(2000, 8, 8)) - 2.5 * np.eye(8)
     unstable = (np.linalg.eigvals(a).real >= 0).sum(axis=1)
     assert 0.2 < (unstable == 0).mean() < 0.8  # both outcomes are exercised
     assert len(set(unstable)) >= 4  # and several counts of unstable roots
-    np.testing.assert_array_equal(_routh_count(_charpoly(a)), unstable)
+    c = _charpoly(a)
+    count, delta = _routh(c)
+    np.testing.assert_array_equal(count, unstable)
+    # the Routh product is the last Hurwitz determinant, here by its definition (a determinant)
+    ref = hurwitz_last(c)
+    np.testing.assert_allclose(delta, ref, rtol=1e-8, atol=1e-10 * np.abs(ref).max())
 
 
 def test_batched_search_equals_single(beam_system):
@@ -397,7 +416,7 @@ def test_beam_flutter_agrees_with_analytic_mode_galerkin_model():
 
 
 def test_orlando_margins_equal_the_hurwitz_determinant():
-    from fuzzywing.analysis.flutter import _charpoly, _hurwitz_last, _orlando_margins
+    from fuzzywing.analysis.flutter import _charpoly, _orlando_margins
 
     # closed form: roots -1, -2, -3 give p = s^3 + 6 s^2 + 11 s + 6, whose Hurwitz matrix
     # [[6, 6], [1, 11]] has Delta_2 = 6 * 11 - 6 = 60, and p(0) = 6
@@ -410,7 +429,7 @@ def test_orlando_margins_equal_the_hurwitz_determinant():
         assert 0.1 < stable.mean() < 0.9  # stable and unstable matrices
         delta, p0 = _orlando_margins(np.linalg.eigvals(a))
         c = _charpoly(a)
-        ref = _hurwitz_last(c)
+        ref = hurwitz_last(c)
         np.testing.assert_allclose(delta, ref, rtol=1e-9, atol=1e-12 * np.abs(ref).max())
         np.testing.assert_allclose(p0, c[:, -1], rtol=1e-9, atol=1e-12 * np.abs(c[:, -1]).max())
         # a stable matrix has Delta_{N-1} > 0 and p(0) > 0 (Hurwitz)
