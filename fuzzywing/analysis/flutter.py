@@ -400,9 +400,12 @@ def _orlando_margins(lam: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 ORLANDO_MAX_BATCH = 3
 
 
-def _evaluate(system: AeroelasticSystem, mach: np.ndarray | float, method: str
-              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Unstable-root count and the flutter and divergence margins of each sample (B,).
+def _evaluate(system: AeroelasticSystem, mach: np.ndarray | float, method: str,
+              samples: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Unstable-root count and the flutter and divergence margins at (sample, Mach) points.
+
+    ``mach`` (K,) or a float, at every sample of the batch; or, with ``samples`` (S,), the
+    Mach numbers (G,) at each of those samples, the result in the order (G, S) flattened.
 
     ``"hurwitz"``: the count by Routh's array, the margins ``Delta_{N-1}`` and ``p(0)`` of
     the characteristic polynomial; ``"orlando"``: the same from the eigenvalues; ``"eig"``:
@@ -410,7 +413,20 @@ def _evaluate(system: AeroelasticSystem, mach: np.ndarray | float, method: str
     roots ``p`` in the upper half plane, and ``det K(M)``. Every margin is positive while the
     system is stable.
     """
-    a = system._scaled(system._state_poly, mach)  # type: ignore[attr-defined]
+    def at(poly: np.ndarray) -> np.ndarray:
+        if samples is None:
+            return system._scaled(poly, mach)
+        # Horner's rule broadcast over (G, S) without stacking copies of the system
+        sub = poly if samples.size == system.batch else poly[:, samples]
+        m = np.asarray(mach, float)[:, None, None, None]
+        out = sub[-1] * m
+        for j in range(sub.shape[0] - 2, 0, -1):
+            out += sub[j]
+            out *= m
+        out += sub[0]
+        return out.reshape((-1,) + out.shape[2:])
+
+    a = at(system._state_poly)  # type: ignore[attr-defined]
     if method == "hurwitz" and a.shape[0] <= ORLANDO_MAX_BATCH:
         method = "orlando"  # the same count and margins, from one LAPACK call
     if method == "hurwitz":
@@ -432,7 +448,7 @@ def _evaluate(system: AeroelasticSystem, mach: np.ndarray | float, method: str
     # there, without the Hurwitz determinant's range of magnitudes
     upper = lam.imag > 0
     zeta = np.where(upper, -lam.real / np.where(upper, np.abs(lam), 1.0), 1.0)
-    div = np.linalg.det(system._scaled(system._stiff_poly, mach))  # type: ignore[attr-defined]
+    div = np.linalg.det(at(system._stiff_poly))  # type: ignore[attr-defined]
     return count, zeta.prod(axis=1), div
 
 
@@ -611,9 +627,7 @@ def _scan(system: AeroelasticSystem, grid: np.ndarray, method: str
     while j < g_all and active.size:
         cap = _SINGLE_BLOCK if active.size == 1 else _BLOCK // active.size
         g = int(max(1, min(g_all - j, cap)))
-        sub = system if active.size == b else system.take(active)
-        stacked = sub if g == 1 else sub.take(np.tile(np.arange(active.size), g))
-        c, f, d = _evaluate(stacked, np.repeat(grid[j:j + g], active.size), method)
+        c, f, d = _evaluate(system, grid[j:j + g], method, samples=active)
         nfev += g
         c, f, d = (v.reshape(g, active.size) for v in (c, f, d))
         unstable = c > 0
@@ -787,8 +801,10 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
     cols = np.arange(b)
     brk = np.stack([grid[k0], grid[k1], count[k1, cols], flut[k0, cols], flut[k1, cols],
                     div[k0, cols], div[k1, cols]], axis=1)
-    # the hump guard on each sample's stable stretch
-    flags = _dip_flags(np.stack([flut.T, div.T])).any(axis=0)  # (B, G - 1)
+    # the hump guard on each sample's stable stretch (the grid up to the last stop)
+    reach = int(min(g, stop.max() + 2))
+    flags = np.zeros((b, g - 1), bool)
+    flags[:, :reach - 1] = _dip_flags(np.stack([flut[:reach].T, div[:reach].T])).any(axis=0)
     flags &= np.arange(g - 1)[None, :] < (stop - 1)[:, None]
     flags[unstable0] = False
     kk, cc = np.nonzero(flags)
