@@ -578,6 +578,14 @@ def _cubic_weights(points: int) -> np.ndarray:
     return out
 
 
+@lru_cache(maxsize=64)
+def _windows(points: int) -> np.ndarray:
+    """Index (points - 3, 4) of the windows of four consecutive samples (read-only)."""
+    out = np.arange(points - 3)[:, None] + np.arange(4)[None, :]
+    out.flags.writeable = False
+    return out
+
+
 def _dip_flags(values: np.ndarray) -> np.ndarray:
     """Cells (..., S-1) of sample sequences (..., S) where the hump guard asks for refinement.
 
@@ -593,7 +601,7 @@ def _dip_flags(values: np.ndarray) -> np.ndarray:
     w = _cubic_weights(7)
     # windows of four samples: cell k uses k-1..k+2, the first and the last cells the window at
     # their end of the sequence
-    win = np.lib.stride_tricks.sliding_window_view(values, 4, axis=-1)  # (..., S-3, 4)
+    win = values[..., _windows(s)]  # (..., S-3, 4)
     model = np.concatenate([win[..., :1, :] @ w[1].T, win @ w[0].T, win[..., -1:, :] @ w[2].T],
                            axis=-2)  # (..., S-1, 7)
     ends = np.minimum(values[..., :-1], values[..., 1:])
@@ -942,7 +950,13 @@ def _critical_root(system: AeroelasticSystem, a: np.ndarray, kind: np.ndarray) -
         ok = (best < 1e-6) & (kind == FLUTTER)
         out[ok] = 1j * np.sqrt(z[np.arange(b), pick].real[ok])
         todo = ~ok
-    if np.any(todo):
+    if b == 1:  # one system: LAPACK directly (the optimizers' case)
+        wr, wi, _, _, info = scipy.linalg.lapack.dgeev(a[0], compute_vl=0, compute_vr=0)
+        if info > 0:
+            raise np.linalg.LinAlgError("eigenvalues did not converge")
+        k = int(np.argmax(wr))
+        out[0] = complex(wr[k], wi[k])
+    elif np.any(todo):
         lam = np.linalg.eigvals(a[todo])
         out[todo] = np.take_along_axis(lam, lam.real.argmax(axis=1)[:, None], axis=1)[:, 0]
     return out
