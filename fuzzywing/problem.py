@@ -423,6 +423,7 @@ class _Loader:
             value = table.get(name, spec.default)
             self._check_option(f"options.{name}", value, spec)
             out[name] = value
+        self._check_flutter_range(out)
         runway = self._table(table.get("runway", {}), "options.runway")
         self._check_keys(runway, {*runway_q, *RUNWAY_OPTIONS}, "options.runway")
         for name, spec in RUNWAY_OPTIONS.items():
@@ -433,6 +434,18 @@ class _Loader:
             "options.runway", {k: s for k, s in runway_q.items()},
             {k: v for k, v in runway.items() if k in runway_q}))
         return out
+
+    def _check_flutter_range(self, options: Mapping[str, Any]) -> None:
+        """Refuse a flutter search range that is no search, naming the option."""
+        from fuzzywing.analysis.flutter import check_search_range
+        from fuzzywing.exceptions import DomainError
+
+        try:
+            check_search_range(float(options["flutter_mach_min"]),
+                               float(options["flutter_mach_max"]),
+                               float(options["flutter_mach_step"]))
+        except DomainError as exc:
+            raise self.error(f"options.{exc.quantity}", str(exc)) from exc
 
     def _check_option(self, key: str, value: Any, spec: OptionSpec) -> None:
         types = spec.type if isinstance(spec.type, tuple) else (spec.type,)

@@ -55,6 +55,7 @@ __all__ = [
     "UNSTABLE_AT_START",
     "AeroelasticSystem",
     "FlutterResult",
+    "check_search_range",
     "divergence_mach",
     "find_flutter",
     "flutter_mach_by_scan",
@@ -706,8 +707,16 @@ def _grid(mach_min: float, mach_max: float, mach_step: float) -> np.ndarray:
     return grid
 
 
-def _check_range(mach_min: float, mach_max: float, mach_step: float) -> None:
-    """Refuse a search range or step that is not a flutter search (input errors)."""
+def check_search_range(mach_min: float, mach_max: float, mach_step: float) -> None:
+    """Refuse a search range or step that is not a flutter search (input errors).
+
+    Raises
+    ------
+    DomainError
+        If the range is not ``0 < mach_min < mach_max`` with finite ends, the step is not
+        finite and positive, or the grid would need more than :data:`MAX_GRID_POINTS` points.
+
+    """
     if not (math.isfinite(mach_min) and math.isfinite(mach_max) and 0 < mach_min < mach_max):
         raise DomainError(f"flutter search needs 0 < mach_min < mach_max, both finite; found "
                           f"{mach_min}, {mach_max}", quantity="flutter_mach_max")
@@ -791,7 +800,7 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
     ``1e-12`` (relative) of the axis is counted on either side.
     """
     mach_min, mach_max, mach_step = float(mach_min), float(mach_max), float(mach_step)
-    _check_range(mach_min, mach_max, mach_step)
+    check_search_range(mach_min, mach_max, mach_step)
     b, n = system.batch, system.n_modes
     if method == "auto":
         method = "hurwitz" if n <= HURWITZ_MAX_MODES else "eig"
@@ -994,7 +1003,7 @@ def divergence_mach(system: AeroelasticSystem, *, mach_min: float = 1.0,
     The first sign change of the determinant on the grid, refined by Illinois.
     """
     mach_min, mach_max, mach_step = float(mach_min), float(mach_max), float(mach_step)
-    _check_range(mach_min, mach_max, mach_step)
+    check_search_range(mach_min, mach_max, mach_step)
     grid = _grid(mach_min, mach_max, mach_step)
     b = system.batch
     stiff = system._stiff_poly  # type: ignore[attr-defined]

@@ -237,3 +237,19 @@ def test_wider_range_leaves_the_initial_design_unchanged(name):
         wide = fw.analyze(problem, options={"flutter_mach_max": mach_max},
                           analyses=("flutter",))["flutter_mach"][0]
         assert wide == pytest.approx(base, rel=1e-6)
+
+
+@pytest.mark.parametrize("line", ["flutter_mach_max = 1e300", "flutter_mach_step = 0.0",
+                                  "flutter_mach_min = 40.0"])
+def test_absurd_range_in_a_problem_file_is_refused_at_load(tmp_path, line):
+    from importlib.resources import files
+
+    from fuzzywing.exceptions import ProblemFileError
+
+    key = line.split(" =")[0]
+    text = (files("fuzzywing") / "problems" / "example1.toml").read_text()
+    lines = [ln for ln in text.splitlines() if not ln.startswith(key + " ")]
+    path = tmp_path / "p.toml"
+    path.write_text("\n".join(lines).replace("\n[options]\n", f"\n[options]\n{line}\n", 1))
+    with pytest.raises(ProblemFileError, match=r"options\.flutter_mach"):
+        fw.load_problem(path)
