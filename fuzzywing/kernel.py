@@ -35,7 +35,7 @@ from fuzzywing.schema import model_schema
 from fuzzywing.structure import build_model
 from fuzzywing.units import from_si
 
-__all__ = ["DEFAULT_CHUNK", "Response", "analyze"]
+__all__ = ["DEFAULT_CHUNK", "Response", "analysis_context", "analyze"]
 
 #: Samples per chunk of a large batch (about 100 MB of work arrays for the beam).
 DEFAULT_CHUNK = 2048
@@ -381,6 +381,36 @@ def _load_analyses() -> None:
 
 
 
+def _inputs(problem: Problem, x: Any, params: Mapping[str, Any] | None,
+            options: Mapping[str, Any] | None
+            ) -> tuple[Problem, np.ndarray, _BatchParams, _Prepared]:
+    """The problem with ``options`` applied, designs (B, n_x) and parameters of a batch."""
+    if not isinstance(problem, Problem):
+        raise TypeError(f"analyze expects a loaded Problem, found {type(problem).__name__}; "
+                        f"use fuzzywing.load_problem(...) first")
+    _load_analyses()
+    prepared = _prepared(problem)  # of the parameters, which options do not change
+    if options:
+        problem = dataclasses.replace(problem, options={**problem.options, **options})
+    xs = _design(problem, x)
+    pvals, batch = _params(problem, params, xs.shape[0], prepared)
+    if xs.shape[0] not in (1, batch):
+        raise DomainError(f"x has {xs.shape[0]} samples but params have {batch}", quantity="x")
+    return problem, np.broadcast_to(xs, (batch, xs.shape[1])), pvals, prepared
+
+
+def analysis_context(problem: Problem, x: Any = None, params: Mapping[str, Any] | None = None,
+                     *, options: Mapping[str, Any] | None = None) -> AnalysisContext:
+    """The structural model and analysis context of designs ``x``, as :func:`analyze` makes them.
+
+    For work on the analysis objects themselves (the aeroelastic system of
+    :func:`fuzzywing.analysis.flutter.flutter_system`, a load case's histories) rather than
+    the responses. Arguments as for :func:`analyze`; the whole batch in one context.
+    """
+    problem, xs, pvals, _ = _inputs(problem, x, params, options)
+    return AnalysisContext(problem, build_model(problem, xs, pvals), xs, pvals, problem.options)
+
+
 def analyze(problem: Problem, x: Any = None, params: Mapping[str, Any] | None = None, *,
             options: Mapping[str, Any] | None = None, analyses: Iterable[str] | None = None,
             chunk_size: int = DEFAULT_CHUNK) -> Response:
@@ -417,18 +447,8 @@ def analyze(problem: Problem, x: Any = None, params: Mapping[str, Any] | None = 
         If a design variable, parameter or analysis name is unknown.
 
     """
-    if not isinstance(problem, Problem):
-        raise TypeError(f"analyze expects a loaded Problem, found {type(problem).__name__}; "
-                        f"use fuzzywing.load_problem(...) first")
-    _load_analyses()
-    prepared = _prepared(problem)  # of the parameters, which options do not change
-    if options:
-        problem = dataclasses.replace(problem, options={**problem.options, **options})
-    xs = _design(problem, x)
-    pvals, batch = _params(problem, params, xs.shape[0], prepared)
-    if xs.shape[0] not in (1, batch):
-        raise DomainError(f"x has {xs.shape[0]} samples but params have {batch}", quantity="x")
-    xs = np.broadcast_to(xs, (batch, xs.shape[1]))
+    problem, xs, pvals, prepared = _inputs(problem, x, params, options)
+    batch = xs.shape[0]
     names = analysis_order(analyses, problem.model)
     for n in names:
         if not ANALYSES[n].applies_to(problem.model):

@@ -117,14 +117,10 @@ def dense_scan_check(problem: fuzzywing.Problem, x: np.ndarray) -> dict[str, flo
     ``x`` [SI] is the design (for a box, its midpoint).
     """
     from fuzzywing.analysis.flutter import flutter_mach_by_scan, flutter_system
-    from fuzzywing.analysis.registry import AnalysisContext
-    from fuzzywing.kernel import _params, _prepared
-    from fuzzywing.structure import build_model
+    from fuzzywing.kernel import analysis_context
 
     xs = np.asarray(x, float).reshape(1, -1)
-    params, _ = _params(problem, None, 1, _prepared(problem))
-    ctx = AnalysisContext(problem, build_model(problem, xs, params), xs, params,
-                          problem.options)
+    ctx = analysis_context(problem, xs)
     opts = problem.options
     scan = flutter_mach_by_scan(flutter_system(ctx), mach_min=opts["flutter_mach_min"],
                                 mach_max=opts["flutter_mach_max"], points=900)[0]

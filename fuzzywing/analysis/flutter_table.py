@@ -21,7 +21,6 @@ prints them.
 
 from __future__ import annotations
 
-import dataclasses
 import io
 import math
 from collections.abc import Mapping
@@ -38,12 +37,10 @@ from fuzzywing.analysis.flutter import (
     flutter_system,
     track_modes,
 )
-from fuzzywing.analysis.registry import AnalysisContext
 from fuzzywing.exceptions import DomainError, FuzzyWingError
 from fuzzywing.io import atomic_write_bytes
-from fuzzywing.kernel import _design, _load_analyses, _params, _prepared
+from fuzzywing.kernel import analysis_context
 from fuzzywing.problem import Problem
-from fuzzywing.structure import build_model
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
@@ -271,17 +268,10 @@ def flutter_summary(problem: Problem, x: Any = None, params: Mapping[str, Any] |
     result in disagreement with the sweep), every branch is a candidate.
 
     """
-    _load_analyses()
-    prepared = _prepared(problem)  # of the parameters, which options do not change
-    if options:
-        problem = dataclasses.replace(problem, options={**problem.options, **options})
-    xs = _design(problem, x)
-    pvals, batch = _params(problem, params, xs.shape[0], prepared)
-    if xs.shape[0] != 1 or batch != 1:
+    ctx = analysis_context(problem, x, params, options=options)
+    if ctx.batch != 1:
         raise DomainError(f"flutter_summary analyses one design; x and params describe "
-                          f"{max(xs.shape[0], batch)}", quantity="x")
-    model = build_model(problem, xs, pvals)
-    ctx = AnalysisContext(problem, model, xs, pvals, problem.options)
+                          f"{ctx.batch}", quantity="x")
     system = flutter_system(ctx)
     search = flutter_search_options(ctx.options)
     result = find_flutter(system, **search)

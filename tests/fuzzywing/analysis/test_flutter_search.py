@@ -22,9 +22,8 @@ from fuzzywing.analysis.flutter import (
     flutter_search_options,
     flutter_system,
 )
-from fuzzywing.analysis.registry import AnalysisContext
 from fuzzywing.exceptions import DomainError
-from fuzzywing.structure import build_model
+from fuzzywing.kernel import analysis_context
 
 # rho a = 0.5 makes the aerodynamic damping D_a(M) = 2 rho a sum_k M^k D_k = sum_k M^k D_k
 RHO, A = 0.5, 1.0
@@ -182,13 +181,7 @@ def test_absurd_ranges_are_input_errors(kw):
 
 def _systems(problem, x):
     """The kernel's aeroelastic systems of designs ``x`` (B, n_x) [SI] and search options."""
-    import fuzzywing.kernel as kernel
-
-    kernel._load_analyses()
-    xs = np.atleast_2d(x)
-    params, _ = kernel._params(problem, None, xs.shape[0], kernel._prepared(problem))
-    model = build_model(problem, xs, params)
-    ctx = AnalysisContext(problem, model, xs, params, problem.options)
+    ctx = analysis_context(problem, np.atleast_2d(x))
     return flutter_system(ctx), flutter_search_options(problem.options)
 
 
