@@ -12,23 +12,26 @@ reduced-frequency iteration is needed (contrast the paper's double iterative p-k
 The flutter Mach number is the lowest ``M`` at which an eigenvalue of the state matrix
 ``A(M) = [[0, I], [-K, -D]]`` crosses into the right half plane.
 
-Search (vectorized over the batch): starting from a stable ``M_min`` (checked by the eigenvalues),
-a uniform Mach grid up to the search limit brackets the first loss of stability, then the
-Illinois variant of regula falsi refines it. Along a continuous path from a stable point an
-eigenvalue can only leave the left half plane through ``0`` (divergence: ``det K(M) = 0``) or
-through ``+-i omega`` (flutter), where the last Hurwitz determinant ``Delta_{N-1}`` of the
-characteristic polynomial vanishes (Orlando's formula: ``Delta_{N-1}`` is, up to sign, the
-product of ``lambda_i + lambda_j`` over ``i < j``; Gantmacher, *Theory of Matrices* II, Ch. XV).
-Both are smooth in ``M`` and cheap to evaluate for thousands of 8x8 systems, so they are the
-bracketing and root-finding functions (``method="hurwitz"``); ``method="eig"`` uses the largest
-real part of the eigenvalues instead, as a cross-check. At the root the eigenvalues give the
-flutter frequency and the eigenvector the participating (coalescing) modes;
-:func:`track_modes` follows the branches across ``M`` by eigenvector correlation.
+Search (:func:`find_flutter`, vectorized over the batch; its Notes state the guarantee and
+its limits): the unstable roots are counted at every point of a grid set by its Mach step
+(Routh's array of the characteristic polynomial, or the eigenvalues), so that no number of
+crossings inside one cell can cancel; a hump guard refines the cells where a margin's cubic
+model dips toward zero (a root unstable only between two grid points); and the first crossing
+is located by halving on the count and the Illinois variant of regula falsi on the margin that
+changes sign. Along a continuous path from a stable point an eigenvalue can only leave the left
+half plane through ``0`` (divergence: ``det K(M) = 0``) or through ``+-i omega`` (flutter),
+where the last Hurwitz determinant ``Delta_{N-1}`` vanishes (Orlando's formula:
+``Delta_{N-1}`` is, up to sign, the product of ``lambda_i + lambda_j`` over ``i < j``;
+Gantmacher, *Theory of Matrices* II, Ch. XV); these two are the margins. At the root the
+eigenvalues give the flutter frequency and the eigenvector the participating (coalescing)
+modes; :func:`track_modes` follows the branches across ``M`` by eigenvector correlation, and
+:mod:`fuzzywing.analysis.flutter_table` turns them into the V-g/V-f table.
+:func:`flutter_mach_by_scan` is an independent check (a dense eigenvalue scan).
 
-A batch of one system (one design, the optimizers' case) takes the same steps on Python floats
-(:func:`_find_flutter_one`): the root finder's Hurwitz margins then come from the eigenvalues
-by Orlando's formula, one LAPACK call per step instead of the ``2n`` matrix products of the
-characteristic polynomial, and the decomposition of the last step gives the flutter frequency.
+A batch of one system (one design, the optimizers' case) takes the same steps; its root
+finder runs on Python floats with the Hurwitz margins from the eigenvalues by Orlando's
+formula, one LAPACK call per step instead of the ``2n`` matrix products of the characteristic
+polynomial.
 """
 
 from __future__ import annotations
