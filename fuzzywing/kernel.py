@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from fuzzywing.analysis.flutter import STABLE_TO_LIMIT, UNSTABLE_AT_START
 from fuzzywing.analysis.registry import ANALYSES, AnalysisContext, analysis_order, load_builtin
 from fuzzywing.exceptions import DomainError, UnknownNameError
 from fuzzywing.problem import Problem
@@ -321,8 +322,8 @@ class _BatchParams(Mapping[str, np.ndarray]):
 # -- constraints and units ----------------------------------------------------------------------
 
 
-def _constraints(values: Mapping[str, np.ndarray], params: _BatchParams
-                 ) -> dict[str, np.ndarray]:
+def _constraints(values: Mapping[str, np.ndarray], params: _BatchParams,
+                 options: Mapping[str, Any]) -> dict[str, np.ndarray]:
     limits = params._prepared.limits
     given = params._arrays
     if given:  # the limits passed as parameters come first, in the order of the parameters
@@ -341,10 +342,30 @@ def _constraints(values: Mapping[str, np.ndarray], params: _BatchParams
             out[name] = bound / w - 1.0 if form == "lower" else w / bound - 1.0
         elif form == "flutter":
             if "flutter_mach" in values:
-                out[name] = bound / values["flutter_mach"] - 1.0
+                out[name] = bound / _flutter_mach_bound(values, options) - 1.0
         elif name in values:
             out[name] = np.asarray(values[name], float) / bound - 1.0
     return out
+
+
+def _flutter_mach_bound(values: Mapping[str, np.ndarray], options: Mapping[str, Any]
+                        ) -> np.ndarray:
+    """The flutter Mach number, or the end of the search range beyond which it lies.
+
+    Where the search found no crossing inside its range the reported ``flutter_mach`` is NaN;
+    a lower-bound constraint on it is then evaluated at the end of the range that bounds it:
+    ``flutter_mach_min`` for a system already unstable there (``M_F`` is below it, so the
+    constraint is violated whenever its bound exceeds ``flutter_mach_min``, as in both
+    examples), ``flutter_mach_max`` for one stable up to there (satisfied unless the bound
+    exceeds the range). A NaN constraint would pass for satisfied.
+    """
+    mach = np.asarray(values["flutter_mach"], float)
+    status = values.get("flutter_status")
+    if status is None:
+        return mach
+    return np.where(status == UNSTABLE_AT_START, float(options["flutter_mach_min"]),
+                    np.where(status == STABLE_TO_LIMIT, float(options["flutter_mach_max"]),
+                             mach))
 
 
 def _limit_display_units(limits: Mapping[str, str], units: Mapping[str, str]
@@ -474,4 +495,4 @@ def analyze(problem: Problem, x: Any = None, params: Mapping[str, Any] | None = 
     units = {k: units.get(k, "dimensionless") for k in values}
     display = prepared.display_units(units)
     return Response(problem.name, problem.design.names, np.array(xs), values, units, display,
-                    _constraints(values, pvals), problem.design.units)
+                    _constraints(values, pvals, problem.options), problem.design.units)

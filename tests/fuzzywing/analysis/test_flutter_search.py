@@ -246,3 +246,18 @@ def test_absurd_range_in_a_problem_file_is_refused_at_load(tmp_path, line):
     path.write_text("\n".join(lines).replace("\n[options]\n", f"\n[options]\n{line}\n", 1))
     with pytest.raises(ProblemFileError, match=r"options\.flutter_mach"):
         fw.load_problem(path)
+
+
+def test_no_crossing_in_range_gives_a_decided_flutter_constraint():
+    # Example 2's lower design corner is already unstable at Mach 1: no flutter Mach number
+    # (NaN), but the constraint M_F >= 1.89 (Table 3) is violated, evaluated at mach_min = 1:
+    # 1.89 / 1 - 1 = 0.89 (a NaN constraint would pass for satisfied)
+    problem = fw.load_problem("example2")
+    r = fw.analyze(problem, problem.design.lower, analyses=("flutter",))
+    assert np.isnan(r["flutter_mach"][0]) and r["flutter_status"][0] == UNSTABLE_AT_START
+    assert r.constraints["flutter_mach_lower"][0] == pytest.approx(1.89 / 1.0 - 1.0, rel=1e-12)
+    # and a wing stable up to the limit satisfies it: evaluated at mach_max = 2.0 (M_F > 2)
+    x = problem.design.x0
+    r = fw.analyze(problem, x, analyses=("flutter",), options={"flutter_mach_max": 2.0})
+    assert np.isnan(r["flutter_mach"][0]) and r["flutter_status"][0] == STABLE_TO_LIMIT
+    assert r.constraints["flutter_mach_lower"][0] == pytest.approx(1.89 / 2.0 - 1.0, rel=1e-12)
