@@ -59,6 +59,7 @@ __all__ = [
     "AeroelasticSystem",
     "FlutterResult",
     "check_search_range",
+    "describe_outcome",
     "divergence_mach",
     "find_flutter",
     "flutter_mach_by_scan",
@@ -293,13 +294,19 @@ class FlutterResult:
 
     def message(self, index: int = 0) -> str:
         """Why sample ``index`` has the result it has, in words."""
-        s = int(self.status[index])
-        if s == FOUND:
-            what = "divergence" if int(self.kind[index]) == DIVERGENCE else "flutter"
-            return f"{what} at Mach {float(self.mach[index]):.6g}"
-        if s == STABLE_TO_LIMIT:
-            return f"{_MESSAGES[s]} (Mach {self.mach_limit:g})"
-        return f"{_MESSAGES[s]} (Mach {self.mach_start:g})"
+        return describe_outcome(int(self.status[index]), float(self.mach[index]),
+                                int(self.kind[index]), self.mach_start, self.mach_limit)
+
+
+def describe_outcome(status: int, mach: float, kind: int, mach_min: float,
+                     mach_max: float) -> str:
+    """The outcome of one search in words: the crossing, or why there is none in range."""
+    if status == FOUND:
+        what = "divergence" if kind == DIVERGENCE else "flutter"
+        return f"{what} at Mach {mach:.6g}"
+    if status == STABLE_TO_LIMIT:
+        return f"{_MESSAGES[status]} (Mach {mach_max:g})"
+    return f"{_MESSAGES[status]} (Mach {mach_min:g})"
 
 
 def _charpoly(a: np.ndarray) -> np.ndarray:

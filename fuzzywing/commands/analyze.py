@@ -13,6 +13,7 @@ import json
 import math
 from typing import Any
 
+from fuzzywing.analysis.flutter import DIVERGENCE, FLUTTER, describe_outcome
 from fuzzywing.exceptions import DomainError, UnknownNameError
 from fuzzywing.kernel import Response, analyze
 from fuzzywing.problem import Problem, load_problem
@@ -82,6 +83,12 @@ def format_response(response: Response, problem: Problem) -> str:
         else:
             text = _fmt(v)
         lines.append(f"{name:<22} {text:>28}  {entry['unit']}")
+    if "flutter_status" in response:  # in words: a NaN flutter Mach number says why
+        opts = problem.options
+        lines += ["", "flutter: " + describe_outcome(
+            int(response["flutter_status"][0]), float(response["flutter_mach"][0]),
+            DIVERGENCE if response["flutter_frequency"][0] == 0 else FLUTTER,
+            float(opts["flutter_mach_min"]), float(opts["flutter_mach_max"]))]
     lines += ["", f"{'constraint g_i':<22} {'value':>12}  status", "-" * 48]
     for name, g in d["constraints"].items():
         status = "n/a" if g is None else ("violated" if g > 0 else "ok")

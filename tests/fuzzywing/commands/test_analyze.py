@@ -40,3 +40,18 @@ def test_bad_input_exits_2(capsys, arg, needle):
     assert main(["analyze", "example1", "--x", arg]) == 2
     err = capsys.readouterr().err
     assert "error" in err and needle in err
+
+
+def test_table_says_why_there_is_no_flutter_mach_number(capsys, tmp_path):
+    # a search limit below Example 1's flutter point (Mach 9.77): the value is NaN and the
+    # table says in words that the wing is stable up to the limit, not a number at the limit
+    from importlib.resources import files
+
+    text = (files("fuzzywing") / "problems" / "example1.toml").read_text()
+    path = tmp_path / "p.toml"
+    path.write_text(text.replace("flutter_mach_max = 30.0", "flutter_mach_max = 5.0"))
+    assert main(["analyze", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "flutter: no loss of stability up to the search limit (Mach 5)" in out
+    assert main(["analyze", "example1"]) == 0
+    assert "flutter: flutter at Mach 9.7665" in capsys.readouterr().out
