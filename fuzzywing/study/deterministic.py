@@ -22,10 +22,19 @@ from fuzzywing.study.options import StudyOptions
 from fuzzywing.study.parallel import Workers, kernel_outputs
 from fuzzywing.study.result import StudyResult
 
-__all__ = ["constraint_names", "optimize_deterministic"]
+__all__ = ["constraint_names", "is_feasible", "optimize_deterministic"]
 
 #: A constraint counts as satisfied to this relative tolerance (g_i are ratios - 1).
 FEAS_TOL = 1e-6
+
+
+def is_feasible(constraints: Mapping[str, float]) -> bool:
+    """Every constraint value is a number and at most :data:`FEAS_TOL`.
+
+    A NaN constraint (an analysis that failed, a quantity out of a model's range) is not
+    satisfied: ``max`` and ``<=`` would pass it over.
+    """
+    return all(float(v) <= FEAS_TOL for v in constraints.values())
 
 
 def constraint_names(problem: Problem, params: Mapping[str, Any] | None = None) -> list[str]:
@@ -76,7 +85,7 @@ def optimize_deterministic(problem: Problem, options: StudyOptions | None = None
     return StudyResult(
         mode="deterministic", problem=problem, x=x, objective=responses["flutter_mach"],
         responses=responses, constraints=constraints,
-        feasible=bool(max(constraints.values(), default=0.0) <= FEAS_TOL),
+        feasible=is_feasible(constraints),
         success=bool(res.success), status=int(res.status), message=str(res.message),
         nit=int(res.nit), nfev=nlp.n_points, njev=int(res.get("njev", 0)), history=history,
         seconds=time.perf_counter() - t0, options=opts.to_dict())

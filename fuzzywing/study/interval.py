@@ -20,7 +20,7 @@ import numpy as np
 from fuzzywing.exceptions import FuzzyWingError
 from fuzzywing.problem import Problem
 from fuzzywing.study._driver import run_optimizer
-from fuzzywing.study.deterministic import FEAS_TOL, constraint_names
+from fuzzywing.study.deterministic import FEAS_TOL, constraint_names, is_feasible
 from fuzzywing.study.model import KernelModel, design_fuzzy, uncertain_parameters
 from fuzzywing.study.nlp import BatchedNLP
 from fuzzywing.study.options import StudyOptions
@@ -158,8 +158,7 @@ def _optimize(problem: Problem, opts: StudyOptions, x0: np.ndarray | None,
         mode="interval", problem=problem, x=x,
         objective=_ordering(*bounds["flutter_mach"], opts), responses=responses,
         constraints=constraints,
-        feasible=bool(max(constraints.values(), default=0.0) <= FEAS_TOL
-                      and check["violations"] == 0),
+        feasible=is_feasible(constraints) and check["violations"] == 0,
         success=bool(res.success), status=int(res.status), message=str(res.message),
         nit=int(res.nit), nfev=evaluations, njev=int(res.get("njev", 0)), history=history,
         seconds=time.perf_counter() - t0, options=opts.to_dict(), x_bounds=x_bounds, check=check)
@@ -182,7 +181,7 @@ def check_box(problem: Problem, x: np.ndarray, opts: StudyOptions, names: list[s
     out = KernelModel(problem, x, workers=workers)(samples)  # the propagations' input split
     g = np.stack([out[f"g.{nm}"] for nm in names], axis=1)
     worst = g.max(axis=0)
-    return {"samples": n, "violations": int(np.count_nonzero(np.any(g > FEAS_TOL, axis=1))),
+    return {"samples": n, "violations": int(np.count_nonzero(np.any(~(g <= FEAS_TOL), axis=1))),
             "max_g": {nm: float(w) for nm, w in zip(names, worst, strict=True)},
             "flutter_mach_sampled": [float(out["flutter_mach"].min()),
                                      float(out["flutter_mach"].max())]}

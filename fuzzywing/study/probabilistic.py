@@ -21,7 +21,7 @@ from scipy import stats
 
 from fuzzywing.problem import Problem
 from fuzzywing.study._driver import run_optimizer
-from fuzzywing.study.deterministic import FEAS_TOL, constraint_names
+from fuzzywing.study.deterministic import constraint_names, is_feasible
 from fuzzywing.study.model import uncertain_parameters
 from fuzzywing.study.nlp import BatchedNLP
 from fuzzywing.study.options import StudyOptions
@@ -118,8 +118,8 @@ def _optimize(problem: Problem, opts: StudyOptions, x0: np.ndarray | None,
     check = recheck(problem, x, opts, names, keys, reliability, workers)
     responses = sample_means(problem, x, crn, workers)
     responses["flutter_mach_std"] = float(m.std(ddof=1))
-    feasible = bool(max(constraints.values(), default=0.0) <= FEAS_TOL
-                    and all(p["ci"][1] >= reliability for p in check["probability"].values()))
+    feasible = is_feasible(constraints) and all(p["ci"][1] >= reliability
+                                                for p in check["probability"].values())
     return StudyResult(
         mode="probabilistic", problem=problem, x=x, objective=float(_statistic(m, opts)[0]),
         responses=responses, constraints=constraints, feasible=feasible,

@@ -47,3 +47,31 @@ def test_summary_is_in_paper_units(example1, reference):
     assert s["x"]["T"] == pytest.approx(reference.x[0] / ft)
     assert s["nfev"] > 0 and s["nit"] >= 1
     assert list(reference.history.columns) == ["iteration", "flutter_mach", "maxcv"]
+
+
+def test_nan_constraints_are_not_feasible():
+    from fuzzywing.study.deterministic import FEAS_TOL, is_feasible
+
+    assert is_feasible({"a": -1.0, "b": FEAS_TOL})
+    assert not is_feasible({"a": -1.0, "b": float("nan")})
+    assert not is_feasible({"a": 2 * FEAS_TOL})
+
+
+def test_divergent_wing_is_not_reported_feasible(tmp_path):
+    # fifty times the air density of Table 1 makes the wing statically divergent: the trim has no
+    # equilibrium and its constraints are NaN, which must not pass for satisfied
+    import warnings
+    from importlib.resources import files
+
+    import fuzzywing as fw
+
+    text = (files("fuzzywing") / "problems" / "example1.toml").read_text()
+    path = tmp_path / "divergent.toml"
+    path.write_text(text.replace('density = "7.36e-4 lbf*s**2/ft**4"',
+                                 'density = "3.68e-2 lbf*s**2/ft**4"', 1))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = optimize_deterministic(fw.load_problem(path),
+                                     StudyOptions(method="slsqp", maxiter=5))
+    assert any(np.isnan(v) for v in res.constraints.values())
+    assert not res.feasible
