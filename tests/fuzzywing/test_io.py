@@ -32,3 +32,12 @@ def test_failed_write_keeps_old_file(tmp_path):
 def test_numpy_to_json():
     out = to_jsonable({"a": np.arange(3), "b": np.float64(2.5), "c": (np.int64(1), float("nan"))})
     assert out == {"a": [0, 1, 2], "b": 2.5, "c": [1, None]}
+
+
+def test_written_files_are_readable_by_all(tmp_path):
+    # mkstemp makes its files 0600; a result file must be as readable as any other output
+    import stat
+
+    for path in (atomic_write_text(tmp_path / "a.md", "x"),
+                 atomic_write_json(tmp_path / "b.json", {"x": 1})):
+        assert stat.S_IMODE(path.stat().st_mode) == 0o644
