@@ -1101,8 +1101,13 @@ def flutter_system(ctx: AnalysisContext) -> AeroelasticSystem:
     damping ratio ``flutter_damping``.
     """
     opts = ctx.options
+    n = opts["flutter_modes"]
+    if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= ctx.model.n_dof:
+        raise DomainError(f"flutter_modes must be a whole number from 1 to the model's "
+                          f"{ctx.model.n_dof} degrees of freedom, found {n!r}",
+                          quantity="flutter_modes")
     air = ctx.air()
-    return AeroelasticSystem.from_model(ctx.model, ctx.modes(int(opts["flutter_modes"])),
+    return AeroelasticSystem.from_model(ctx.model, ctx.modes(n),
                                         air.density, air.speed_of_sound,
                                         order=int(opts["piston_order"]), gamma=air.gamma,
                                         damping_ratio=float(opts["flutter_damping"]))

@@ -261,3 +261,10 @@ def test_no_crossing_in_range_gives_a_decided_flutter_constraint():
     r = fw.analyze(problem, x, analyses=("flutter",), options={"flutter_mach_max": 2.0})
     assert np.isnan(r["flutter_mach"][0]) and r["flutter_status"][0] == STABLE_TO_LIMIT
     assert r.constraints["flutter_mach_lower"][0] == pytest.approx(1.89 / 2.0 - 1.0, rel=1e-12)
+
+
+@pytest.mark.parametrize("n", [-1, 0, 1000, 2.5, True])
+def test_flutter_modes_out_of_range_is_an_input_error(n):
+    problem = fw.load_problem("example1")
+    with pytest.raises(DomainError, match="flutter_modes"):
+        fw.analyze(problem, analyses=("flutter",), options={"flutter_modes": n})
