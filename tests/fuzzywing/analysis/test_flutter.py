@@ -249,7 +249,7 @@ def test_divergence_reported_when_first(beam_system):
 
 
 def test_routh_test_agrees_with_eigenvalues():
-    from fuzzywing.analysis.flutter import _charpoly, _routh
+    from fuzzywing.analysis.flutter.polynomial import _charpoly, _routh
 
     rng = np.random.default_rng(11)
     a = rng.normal(size=(2000, 8, 8)) - 2.5 * np.eye(8)
@@ -416,7 +416,7 @@ def test_beam_flutter_agrees_with_analytic_mode_galerkin_model():
 
 
 def test_orlando_margins_equal_the_hurwitz_determinant():
-    from fuzzywing.analysis.flutter import _charpoly, _orlando_margins
+    from fuzzywing.analysis.flutter.polynomial import _charpoly, _orlando_margins
 
     # closed form: roots -1, -2, -3 give p = s^3 + 6 s^2 + 11 s + 6, whose Hurwitz matrix
     # [[6, 6], [1, 11]] has Delta_2 = 6 * 11 - 6 = 60, and p(0) = 6
@@ -452,7 +452,7 @@ def _flutter_cases(beam_system):
 def test_single_system_path_equals_batched_paths(beam_system):
     # batches of up to ORLANDO_MAX_BATCH count and bracket from the eigenvalues, larger ones
     # from the characteristic polynomial (Routh's array and the Hurwitz determinant)
-    from fuzzywing.analysis.flutter import ORLANDO_MAX_BATCH
+    from fuzzywing.analysis.flutter.margins import ORLANDO_MAX_BATCH
 
     for system, kw in _flutter_cases(beam_system):
         one = find_flutter(system, **kw)

@@ -1,0 +1,318 @@
+"""The flutter search: count, guard, locate (:func:`find_flutter`)."""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+
+from fuzzywing.analysis.flutter.guard import _dip_flags, _guard
+from fuzzywing.analysis.flutter.margins import ORLANDO_MAX_BATCH, _evaluate, _orlando_one
+from fuzzywing.analysis.flutter.modes import _critical_root, _null_vector
+from fuzzywing.analysis.flutter.polynomial import HURWITZ_MAX_MODES
+from fuzzywing.analysis.flutter.result import (
+    DIVERGENCE,
+    FLUTTER,
+    FOUND,
+    STABLE_TO_LIMIT,
+    UNSTABLE_AT_START,
+    FlutterResult,
+)
+from fuzzywing.analysis.flutter.roots import _illinois, _illinois_one
+from fuzzywing.analysis.flutter.system import AeroelasticSystem
+from fuzzywing.exceptions import DomainError
+
+__all__ = ["DEFAULT_MACH_STEP", "MAX_GRID_POINTS", "check_search_range", "find_flutter"]
+
+
+#: Default Mach step of the search grid. The grid is set by its step, so widening the range
+#: adds points instead of coarsening it.
+DEFAULT_MACH_STEP = 0.25
+
+
+#: Most grid points one search may take; a range or step that needs more is refused as an
+#: input error (``(mach_max - mach_min) / mach_step`` above this is no flutter search).
+MAX_GRID_POINTS = 1_000_000
+
+
+#: Systems evaluated together when grid points are stacked (bounds the work arrays).
+_BLOCK = 4096
+
+
+#: Grid points of a single system evaluated together in the scan (one stacked evaluation
+#: covers the usual flutter range of the examples; the scan stops at the first unstable one).
+_SINGLE_BLOCK = 40
+
+
+def _scan(system: AeroelasticSystem, grid: np.ndarray, method: str
+          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+    """Counts and margins on the grid, each sample up to its first unstable point.
+
+    Returns
+    -------
+    count : numpy.ndarray of int, shape (G, B)
+        Unstable roots at each grid point (-1 past the sample's first unstable point).
+    flut, div : numpy.ndarray, shape (G, B)
+        The margins there (NaN past it).
+    stop : numpy.ndarray of int, shape (B,)
+        Index of the first unstable grid point, ``G`` where none is.
+    nfev : int
+        Batched evaluations.
+
+    """
+    b, g_all = system.batch, grid.size
+    count = np.full((g_all, b), -1)
+    flut = np.full((g_all, b), np.nan)
+    div = np.full((g_all, b), np.nan)
+    stop = np.full(b, g_all)
+    active = np.arange(b)
+    j, nfev = 0, 0
+    while j < g_all and active.size:
+        cap = _SINGLE_BLOCK if active.size == 1 else _BLOCK // active.size
+        g = int(max(1, min(g_all - j, cap)))
+        c, f, d = _evaluate(system, grid[j:j + g], method, samples=active)
+        nfev += g
+        c, f, d = (v.reshape(g, active.size) for v in (c, f, d))
+        unstable = c > 0
+        hit = unstable.any(axis=0)
+        first = np.where(hit, np.argmax(unstable, axis=0), g)
+        rows = np.arange(g)[:, None] <= first[None, :]  # up to and including the first
+        count[j:j + g][:, active] = np.where(rows, c, -1)
+        flut[j:j + g][:, active] = np.where(rows, f, np.nan)
+        div[j:j + g][:, active] = np.where(rows, d, np.nan)
+        stop[active[hit]] = j + first[hit]
+        active = active[~hit]
+        j += g
+    return count, flut, div, stop, nfev
+
+
+@lru_cache(maxsize=16)
+def _grid(mach_min: float, mach_max: float, mach_step: float) -> np.ndarray:
+    """The scan grid: ``mach_min`` in steps of ``mach_step``, the last point ``mach_max``.
+
+    Read-only: it is shared between calls.
+    """
+    cells = max(1, math.ceil((mach_max - mach_min) / mach_step - 1e-9))
+    grid = mach_min + mach_step * np.arange(cells + 1)
+    grid[-1] = mach_max
+    grid.flags.writeable = False
+    return grid
+
+
+def check_search_range(mach_min: float, mach_max: float, mach_step: float) -> None:
+    """Refuse a search range or step that is not a flutter search (input errors).
+
+    Raises
+    ------
+    DomainError
+        If the range is not ``0 < mach_min < mach_max`` with finite ends, the step is not
+        finite and positive, or the grid would need more than :data:`MAX_GRID_POINTS` points.
+
+    """
+    if not (math.isfinite(mach_min) and math.isfinite(mach_max) and 0 < mach_min < mach_max):
+        raise DomainError(f"flutter search needs 0 < mach_min < mach_max, both finite; found "
+                          f"{mach_min}, {mach_max}", quantity="flutter_mach_max")
+    if not (math.isfinite(mach_step) and mach_step > 0):
+        raise DomainError(f"flutter Mach step must be finite and > 0, found {mach_step}",
+                          quantity="flutter_mach_step")
+    points = (mach_max - mach_min) / mach_step
+    if points > MAX_GRID_POINTS:
+        raise DomainError(f"flutter search range [{mach_min:g}, {mach_max:g}] in steps of "
+                          f"{mach_step:g} needs {points:.3g} grid points, more than "
+                          f"{MAX_GRID_POINTS:,}: narrow the range (flutter_mach_max) or "
+                          f"widen the step (flutter_mach_step)", quantity="flutter_mach_max")
+
+
+def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: float = 30.0,
+                 mach_step: float = DEFAULT_MACH_STEP, method: str = "auto",
+                 xtol: float = 1e-9, maxiter: int = 60) -> FlutterResult:
+    """First Mach number in ``[mach_min, mach_max]`` at which the system loses stability.
+
+    Parameters
+    ----------
+    system : AeroelasticSystem
+        The batch of modal aeroelastic systems.
+    mach_min, mach_max : float
+        Search range of the Mach number [-].
+    mach_step : float
+        Step of the scan grid [-]; the last cell ends at ``mach_max``.
+    method : {"auto", "hurwitz", "eig"}
+        How the unstable roots are counted and which margins bracket the crossing:
+        ``"hurwitz"`` Routh's array and the Hurwitz determinant of the characteristic
+        polynomial (cheap for large batches, but ill-conditioned for many modes),
+        ``"eig"`` the eigenvalues and the spectral abscissa; ``"auto"`` takes the first up
+        to :data:`HURWITZ_MAX_MODES` modes.
+    xtol : float
+        Relative tolerance of the root.
+    maxiter : int
+        Iteration limit of the root finder.
+
+    Returns
+    -------
+    FlutterResult
+        ``mach`` is NaN where no loss of stability lies inside the range; ``status`` tells
+        an instability at ``mach_min`` from stability up to ``mach_max``.
+
+    Raises
+    ------
+    DomainError
+        If the range or step is not finite and positive, or needs more than
+        :data:`MAX_GRID_POINTS` grid points, or ``method`` is unknown.
+
+    Notes
+    -----
+    The search has three stages.
+
+    1. **Count.** At every point of the grid the unstable roots are counted (Routh's array,
+       or the eigenvalues). The first grid point with a positive count brackets a loss of
+       stability with the point before it, whatever happened inside the cell: two pairs
+       going unstable together, one going unstable while another re-stabilizes, a
+       divergence beside a flutter crossing. A sign test of one determinant cancels in
+       these cases; a count does not.
+    2. **Hump guard.** A root that goes unstable and back inside one cell leaves the count
+       at both ends at zero. Each stable cell is tested by the cubic through the four
+       nearest samples of each margin (the last Hurwitz determinant, or for ``"eig"`` the
+       product of the modal damping ratios, both zero exactly when a pair of roots is on
+       the imaginary axis; and ``p(0) = det K``, zero when a real root is at 0): where the
+       cubic dips below :data:`DIP_FRACTION` of the smaller end value
+       inside the cell, the cell is split into ``REFINE_POINTS + 1`` sub-cells whose counts
+       are taken, and the test repeats on them, :data:`REFINE_LEVELS` deep. The earliest
+       unstable point found brackets the crossing.
+    3. **Locate.** The bracket is halved on the count until exactly one margin changes
+       sign across it with the count of a single crossing (2 roots for flutter, 1 for
+       divergence), then the Illinois variant of regula falsi finds that margin's root.
+
+    Guarantee and limits: every crossing that changes the number of unstable roots between
+    two grid points is found, and the first one of them is located, whatever the number of
+    crossings inside the cell. A hump (a root unstable only between two grid points) is
+    found when the margin's cubic model over the four nearest samples shows the dip, which
+    holds when the hump is wide against the grid step relative to how the margin bends; a
+    hump narrower than about a tenth of the step at the bottom of a margin that stays large
+    at every sample can be missed. The margins are in floating point: a root within about
+    ``1e-12`` (relative) of the axis is counted on either side.
+    """
+    mach_min, mach_max, mach_step = float(mach_min), float(mach_max), float(mach_step)
+    check_search_range(mach_min, mach_max, mach_step)
+    b, n = system.batch, system.n_modes
+    if method == "auto":
+        method = "hurwitz" if n <= HURWITZ_MAX_MODES else "eig"
+    if method not in ("hurwitz", "eig"):
+        raise DomainError(f"unknown flutter method {method!r}; available: auto, eig, hurwitz",
+                          quantity="flutter_method")
+    grid = _grid(mach_min, mach_max, mach_step)
+    g = grid.size
+    count, flut, div, stop, nfev = _scan(system, grid, method)
+    unstable0 = count[0] > 0
+    has = (stop < g) & ~unstable0
+    # the bracket of each sample, a row of _BRACKET values
+    k1 = np.minimum(stop, g - 1)
+    k0 = np.maximum(k1 - 1, 0)
+    cols = np.arange(b)
+    brk = np.stack([grid[k0], grid[k1], count[k1, cols], flut[k0, cols], flut[k1, cols],
+                    div[k0, cols], div[k1, cols]], axis=1)
+    # the hump guard on each sample's stable stretch (the grid up to the last stop)
+    reach = int(min(g, stop.max() + 2))
+    flags = np.zeros((b, g - 1), bool)
+    flags[:, :reach - 1] = _dip_flags(np.stack([flut[:reach].T, div[:reach].T])).any(axis=0)
+    flags &= np.arange(g - 1)[None, :] < (stop - 1)[:, None]
+    flags[unstable0] = False
+    kk, cc = np.nonzero(flags)
+    if kk.size:
+        s, found_brk, nf = _guard(system, kk, grid[cc], grid[cc + 1],
+                                  np.stack([flut[cc, kk], flut[cc + 1, kk]], axis=1),
+                                  np.stack([div[cc, kk], div[cc + 1, kk]], axis=1), method, 1)
+        nfev += nf
+        for i in np.unique(s):  # the earliest bracket of each sample
+            rows = found_brk[s == i]
+            row = rows[np.argmin(rows[:, 0])]
+            if not has[i] or row[0] < brk[i, 0]:
+                brk[i], has[i] = row, True
+    mach = np.full(b, np.nan)
+    kind = np.zeros(b, int)
+    idx = np.flatnonzero(has)
+    if idx.size:
+        root, k_idx, nf = _locate(system if idx.size == b else system.take(idx), brk[idx],
+                                  method, xtol, maxiter)
+        mach[idx], kind[idx] = root, k_idx
+        nfev += nf
+    status = np.where(unstable0, UNSTABLE_AT_START, np.where(has, FOUND, STABLE_TO_LIMIT))
+    return _finish(system, mach, kind, has, status, unstable0, nfev, mach_min, mach_max)
+
+
+def _locate(system: AeroelasticSystem, bracket: np.ndarray, method: str, xtol: float,
+            maxiter: int) -> tuple[np.ndarray, np.ndarray, int]:
+    """Root of the first crossing in each bracket (rows of :data:`_BRACKET` values).
+
+    The bracket is stable at its lower and unstable at its upper end. It is halved on the
+    count until one margin alone changes sign across it with the count of a single crossing,
+    then that margin's root is found (Illinois).
+    """
+    b = system.batch
+    lo, hi, c_hi, f_lo, f_hi, d_lo, d_hi = (bracket[:, j].copy() for j in range(7))
+    nfev = 0
+    for _ in range(200):
+        single_f = (f_hi <= 0) & (d_hi > 0) & (c_hi == 2)
+        single_d = (d_hi <= 0) & (f_hi > 0) & (c_hi == 1)
+        todo = np.flatnonzero(~(single_f | single_d) & (hi - lo > xtol * hi))
+        if todo.size == 0:
+            break
+        mid = 0.5 * (lo[todo] + hi[todo])
+        c, f, d = _evaluate(system.take(todo), mid, method)
+        nfev += 1
+        up = c > 0
+        hi[todo] = np.where(up, mid, hi[todo])
+        lo[todo] = np.where(up, lo[todo], mid)
+        c_hi[todo] = np.where(up, c, c_hi[todo])
+        f_hi[todo], d_hi[todo] = np.where(up, f, f_hi[todo]), np.where(up, d, d_hi[todo])
+        f_lo[todo], d_lo[todo] = np.where(up, f_lo[todo], f), np.where(up, d_lo[todo], d)
+    root = 0.5 * (lo + hi)  # brackets narrowed to xtol without a single-crossing sign change
+    kind = np.full(b, FLUTTER)
+    refine = "orlando" if method == "hurwitz" and b <= ORLANDO_MAX_BATCH else method
+    for k, sel, f0, f1 in ((FLUTTER, single_f, f_lo, f_hi), (DIVERGENCE, single_d, d_lo, d_hi)):
+        idx = np.flatnonzero(sel)
+        if idx.size == 0:
+            continue
+        if b == 1 and refine == "orlando":  # one system: the same steps on Python floats
+            r1, nf = _illinois_one(_orlando_one(system, k), float(lo[0]), float(hi[0]),
+                                   float(f0[0]), float(f1[0]), xtol, maxiter)
+            root[0], kind[0] = r1, k
+            nfev += nf
+            continue
+        sub = system.take(idx)
+
+        def func(m: np.ndarray, i: np.ndarray, sub: AeroelasticSystem = sub, k: int = k
+                 ) -> np.ndarray:
+            _, f, d = _evaluate(sub if i.size == sub.batch else sub.take(i), m, refine)
+            return f if k == FLUTTER else d
+
+        r, nf = _illinois(func, lo[idx], hi[idx], f0[idx], f1[idx], xtol, maxiter)
+        root[idx], kind[idx] = r, k
+        nfev += nf
+    return root, kind, nfev
+
+
+def _finish(system: AeroelasticSystem, mach: np.ndarray, kind: np.ndarray, found: np.ndarray,
+            status: np.ndarray, unstable0: np.ndarray, nfev: int, mach_min: float,
+            mach_max: float) -> FlutterResult:
+    """The result with the critical root's frequency and the participating modes."""
+    b, n = system.omega.shape
+    freq = np.full(b, np.nan)
+    modes = np.full((b, 2), -1)
+    part = np.full((b, n), np.nan)
+    idx = np.flatnonzero(found)
+    if idx.size:
+        sub = system if idx.size == b else system.take(idx)
+        a = sub._scaled(sub._state_poly, mach[idx])  # type: ignore[attr-defined]
+        lc = _critical_root(sub, a, kind[idx])  # in units of omega_1
+        # a real critical root is divergence (the eigenvalue margin cannot tell them apart)
+        real_root = np.abs(lc.imag) <= 1e-6
+        kind[idx] = np.where(real_root, DIVERGENCE, kind[idx])
+        w = np.where(kind[idx] == DIVERGENCE, 0.0, np.abs(lc.imag))
+        freq[idx] = w * sub.omega[:, 0]
+        amp = np.abs(_null_vector(a, w))
+        amp /= amp.max(axis=1, keepdims=True)
+        part[idx] = amp
+        modes[idx] = np.sort(np.argsort(-amp, axis=1)[:, :2], axis=1) if n > 1 else 0
+    return FlutterResult(mach, freq, found, kind, modes, part, unstable0, nfev, mach_max,
+                         status, mach_min)
