@@ -7,6 +7,8 @@ can print one clear message and exit with code 2, and callers can catch everythi
 
 from __future__ import annotations
 
+import difflib
+
 __all__ = ["DomainError", "FuzzyWingError", "ProblemFileError", "UnknownNameError"]
 
 
@@ -50,7 +52,11 @@ class UnknownNameError(FuzzyWingError, KeyError):
         self.kind = kind
         self.name = name
         self.available = tuple(available)
-        super().__init__(f"unknown {kind} {name!r}; available: {', '.join(sorted(available))}")
+        close = difflib.get_close_matches(str(name), [str(a) for a in self.available], n=1,
+                                          cutoff=0.6)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        super().__init__(f"unknown {kind} {name!r}{hint}; "
+                         f"available: {', '.join(sorted(available))}")
 
     def __str__(self) -> str:  # KeyError would quote the message otherwise
         return str(self.args[0])

@@ -32,7 +32,7 @@ from fuzzywing.analysis.flutter import STABLE_TO_LIMIT, UNSTABLE_AT_START
 from fuzzywing.analysis.registry import ANALYSES, AnalysisContext, analysis_order, load_builtin
 from fuzzywing.exceptions import DomainError, UnknownNameError
 from fuzzywing.problem import Problem
-from fuzzywing.schema import model_schema
+from fuzzywing.schema import RUNWAY_OPTIONS, model_schema, option_error
 from fuzzywing.structure import build_model
 from fuzzywing.units import from_si
 
@@ -402,6 +402,28 @@ def _load_analyses() -> None:
 
 
 
+def _with_options(problem: Problem, options: Mapping[str, Any]) -> Problem:
+    """``problem`` with ``options`` overriding its ``[options]``, checked as a file's are.
+
+    Raises
+    ------
+    UnknownNameError
+        For a key that is no option of the problem's model (with the close match, if any).
+    DomainError
+        For a value of the wrong type or outside the option's choices.
+
+    """
+    _, schema = model_schema(problem.model)
+    for key, value in options.items():
+        if key not in problem.options:
+            raise UnknownNameError("option", key, sorted(problem.options))
+        spec = schema.get(key) or RUNWAY_OPTIONS.get(key.removeprefix("runway."))
+        message = option_error(value, spec) if spec is not None else None
+        if message is not None:
+            raise DomainError(f"option {key}: {message}", quantity=key)
+    return dataclasses.replace(problem, options={**problem.options, **options})
+
+
 def _inputs(problem: Problem, x: Any, params: Mapping[str, Any] | None,
             options: Mapping[str, Any] | None
             ) -> tuple[Problem, np.ndarray, _BatchParams, _Prepared]:
@@ -412,7 +434,7 @@ def _inputs(problem: Problem, x: Any, params: Mapping[str, Any] | None,
     _load_analyses()
     prepared = _prepared(problem)  # of the parameters, which options do not change
     if options:
-        problem = dataclasses.replace(problem, options={**problem.options, **options})
+        problem = _with_options(problem, options)
     xs = _design(problem, x)
     pvals, batch = _params(problem, params, xs.shape[0], prepared)
     if xs.shape[0] not in (1, batch):

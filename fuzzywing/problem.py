@@ -35,6 +35,7 @@ from fuzzywing.schema import (
     QuantitySpec,
     known_models,
     model_schema,
+    option_error,
 )
 from fuzzywing.units import parse_quantity, to_si, ureg
 
@@ -448,19 +449,9 @@ class _Loader:
             raise self.error(f"options.{exc.quantity}", str(exc)) from exc
 
     def _check_option(self, key: str, value: Any, spec: OptionSpec) -> None:
-        types = spec.type if isinstance(spec.type, tuple) else (spec.type,)
-        if isinstance(value, bool) and bool not in types:
-            ok = False
-        else:
-            ok = isinstance(value, types)
-        if not ok:
-            names = " or ".join(t.__name__ for t in types)
-            raise self.error(key, f"expected {names} ({spec.description}), found {value!r}")
-        if spec.choices is not None and value not in spec.choices:
-            raise self.error(key, f"expected one of {', '.join(map(repr, spec.choices))}, "
-                                  f"found {value!r}{_suggest(str(value), map(str, spec.choices))}")
-        if isinstance(value, float) and not math.isfinite(value):
-            raise self.error(key, f"expected a finite number, found {value!r}")
+        message = option_error(value, spec)
+        if message is not None:
+            raise self.error(key, message)
 
     def design(self, table: Any) -> DesignSpace:
         if table is None:

@@ -9,6 +9,8 @@ against the union of the common schema and its model's schema.
 
 from __future__ import annotations
 
+import difflib
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -17,6 +19,7 @@ __all__ = [
     "OptionSpec",
     "QuantitySpec",
     "model_schema",
+    "option_error",
     "register_model_schema",
 ]
 
@@ -181,6 +184,16 @@ COMMON_OPTIONS: dict[str, OptionSpec] = {
                                   description="modal damping ratio in flutter"),
     "flutter_method": OptionSpec(str, "auto", ("auto", "hurwitz", "eig"),
                                  "stability function of the flutter search"),
+    "additional_masses": OptionSpec(str, "slug", ("slug", "weight"),
+                                    "reading of Table 1's additional masses"),
+    "load_factor_includes_1g": OptionSpec(bool, True,
+                                          description="n = 1 + pull-up (else n = pull-up)"),
+    "landing_modes": OptionSpec(int, 1, description="wing modes of the landing analysis "
+                                                    "(besides the rigid body)"),
+    "gust_modes": OptionSpec(int, 1, description="wing modes of the gust analysis "
+                                                 "(besides the rigid body)"),
+    "gust_aero": OptionSpec(str, "unsteady", ("unsteady", "quasi_steady"),
+                            "gust aerodynamics: Wagner and Kussner lags, or quasi-steady"),
     "trim_inertia_relief": OptionSpec(bool, False,
                                       description="include the wing's inertia relief in trim"),
     "runway_profile": OptionSpec(str, "one_minus_cosine", ("one_minus_cosine", "psd"),
@@ -191,6 +204,22 @@ COMMON_OPTIONS: dict[str, OptionSpec] = {
 RUNWAY_OPTIONS: dict[str, OptionSpec] = {
     "seed": OptionSpec(int, 1, description="seed of the stochastic runway profile"),
 }
+
+def option_error(value: Any, spec: OptionSpec) -> str | None:
+    """What is wrong with ``value`` for the option ``spec``, or None if nothing is."""
+    types = spec.type if isinstance(spec.type, tuple) else (spec.type,)
+    ok = bool in types if isinstance(value, bool) else isinstance(value, types)
+    if not ok:
+        names = " or ".join(t.__name__ for t in types)
+        return f"expected {names} ({spec.description}), found {value!r}"
+    if spec.choices is not None and value not in spec.choices:
+        close = difflib.get_close_matches(str(value), [str(c) for c in spec.choices], n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        return f"expected one of {', '.join(map(repr, spec.choices))}, found {value!r}{hint}"
+    if isinstance(value, float) and not math.isfinite(value):
+        return f"expected a finite number, found {value!r}"
+    return None
+
 
 _MODEL_SCHEMAS: dict[str, tuple[dict[str, dict[str, QuantitySpec]], dict[str, OptionSpec]]] = {}
 
@@ -238,10 +267,6 @@ register_model_schema(
     {
         "section_model": OptionSpec(str, "cavity", ("cavity", "thin_wall"),
                                     "hollow double-wedge section model"),
-        "additional_masses": OptionSpec(str, "slug", ("slug", "weight"),
-                                        "reading of Table 1's additional masses"),
-        "load_factor_includes_1g": OptionSpec(bool, True,
-                                              description="n = 1 + pull-up (else n = pull-up)"),
         "beam_elements": OptionSpec(int, 20, description="beam finite elements along the span"),
     },
 )

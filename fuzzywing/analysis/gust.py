@@ -988,7 +988,7 @@ def gust_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str, A
 
     """
     b = model.batch
-    n = int(options.get("gust_modes", 1))
+    n = int(options["gust_modes"])
     basis = modal_basis(model, n, modes)
     surf = model.surface
     area = np.broadcast_to(np.asarray(surf.area, float), (b, surf.n_points))
@@ -1002,8 +1002,8 @@ def gust_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str, A
     gm = gust_model(density=rho, speed=speed, mach=mach, area=area, x=surf.x, y=surf.y,
                     w_shapes=w, wx_shapes=wx, omega=basis.omega, chord=mac,
                     mass=half_airplane_mass(model, params, options), coupling=basis.coupling,
-                    damping=float(options.get("structural_damping", 0.0)),
-                    aero=str(options.get("gust_aero", "unsteady")))
+                    damping=float(options["structural_damping"]),
+                    aero=str(options["gust_aero"]))
     length = batch_param("gust.length_chords", params["gust.length_chords"], b,
                          positive=True) * mac
     disc = discrete_gust_response(gm, speed=speed, u_max=params["gust.max_velocity"],
@@ -1022,7 +1022,7 @@ def gust_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str, A
 def gust_analysis(ctx: AnalysisContext) -> dict[str, np.ndarray]:
     """Gust of ``[gust]``: the larger of the discrete-gust and power-spectral stresses."""
     case = gust_of_model(ctx.model, ctx.params, ctx.options,
-                         modes=ctx.modes(int(ctx.options.get("gust_modes", 1))),
+                         modes=ctx.modes(int(ctx.options["gust_modes"])),
                          keep_stress=False)
     ctx.store["gust"] = case
     return {"stress_gust": np.maximum(case.discrete.max_stress, case.psd.design_stress),

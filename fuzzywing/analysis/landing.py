@@ -822,7 +822,7 @@ def landing_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str
     LandingCase
 
     """
-    n = int(options.get("landing_modes", 1))
+    n = int(options["landing_modes"])
     basis = modal_basis(model, n, modes)
     b = model.batch
     unsprung = batch_param("landing.unsprung_weight", params["landing.unsprung_weight"], b,
@@ -838,7 +838,7 @@ def landing_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str
         duration=params["landing.duration"], lift_factor=params["landing.lift_factor"],
         strut_inclination=params["landing.strut_inclination"],
         horizontal_velocity=params["landing.horizontal_velocity"],
-        damping=float(options.get("structural_damping", 0.0)), omega=basis.omega,
+        damping=float(options["structural_damping"]), omega=basis.omega,
         coupling=basis.coupling, gear_shape=basis.at_station(params["landing.gear_station"]),
         stress=basis.stress, n_out=n_out, batched=batched, keep_stress=keep_stress,
         rtol=rtol)
@@ -851,7 +851,7 @@ def landing_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str
 def landing_analysis(ctx: AnalysisContext) -> dict[str, np.ndarray]:
     """Landing impact of ``[landing]``: maximum wing stress, tire force and deflection."""
     case = landing_of_model(ctx.model, ctx.params, ctx.options,
-                            modes=ctx.modes(int(ctx.options.get("landing_modes", 1))),
+                            modes=ctx.modes(int(ctx.options["landing_modes"])),
                             keep_stress=False)
     ctx.store["landing"] = case
     return {"stress_landing": case.result.max_stress,

@@ -100,7 +100,7 @@ class AnalysisContext:
         """Return the ``n`` lowest modes of :attr:`model` (computed once per context)."""
         if self._modal is None or self._modal.n_modes < n:
             # compute at least the flutter modes at once: every core analysis needs them
-            want = max(n, int(self.options.get("flutter_modes", 0)))
+            want = max(n, int(self.options["flutter_modes"]))
             self._modal = self.model.modes(min(want, self.model.n_dof))
         return self._modal.truncate(n)
 

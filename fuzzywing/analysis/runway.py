@@ -169,7 +169,7 @@ def _one_minus_cosine(params: Mapping[str, Any], options: Mapping[str, Any]) -> 
 def _psd(params: Mapping[str, Any], options: Mapping[str, Any]) -> RunwayProfile:
     return RoughnessProfile(coefficient=_scalar(params, "options.runway.roughness_coefficient"),
                             length=_scalar(params, "options.runway.bump_length"),
-                            seed=int(options.get("runway.seed", 1)))
+                            seed=int(options["runway.seed"]))
 
 
 #: Runway profile builders by name: ``build(params, options) -> RunwayProfile`` where ``params``
@@ -189,7 +189,7 @@ def runway_from_problem(params: Mapping[str, Any], options: Mapping[str, Any]) -
         If the name is not in :data:`RUNWAY_PROFILES` (the message lists the available ones).
 
     """
-    name = str(options.get("runway_profile", "one_minus_cosine"))
+    name = str(options["runway_profile"])
     if name not in RUNWAY_PROFILES:
         raise UnknownNameError("runway profile", name, tuple(RUNWAY_PROFILES))
     return RUNWAY_PROFILES[name](params, options)

@@ -153,14 +153,14 @@ def gross_weight(model: StructuralModel, params: Mapping[str, np.ndarray],
         return np.broadcast_to(np.asarray(params["masses.gross_weight"], float),
                                (model.batch,)).copy()
     wings = 2.0 * (model.structural_mass + model.attached_mass)
-    extra = additional_mass(params, str(options.get("additional_masses", "slug")))
+    extra = additional_mass(params, str(options["additional_masses"]))
     return (wings + extra) * G0
 
 
 def load_factor(params: Mapping[str, np.ndarray], options: Mapping[str, Any]) -> np.ndarray:
     """Load factor ``n`` of the pull-up: ``1 + pullup`` (default) or ``pullup``."""
     pull = np.asarray(params["flight.pullup"], float)
-    return pull + 1.0 if bool(options.get("load_factor_includes_1g", True)) else pull
+    return pull + 1.0 if bool(options["load_factor_includes_1g"]) else pull
 
 
 def required_lift(model: StructuralModel, params: Mapping[str, np.ndarray],
@@ -343,9 +343,9 @@ def trim_analysis(ctx: AnalysisContext) -> dict[str, np.ndarray]:
     air = ctx.air()
     opts = ctx.options
     n = load_factor(ctx.params, opts)
-    relief = bool(opts.get("trim_inertia_relief", False))
+    relief = bool(opts["trim_inertia_relief"])
     res = trim(ctx.model, required_lift(ctx.model, ctx.params, opts), air.density,
-               air.speed_of_sound, air.mach, order=int(opts.get("piston_order", 2)),
+               air.speed_of_sound, air.mach, order=int(opts["piston_order"]),
                gamma=air.gamma, inertia_accel=n * G0 if relief else None)
     ctx.store["trim"] = res
     if not res.converged.all():

@@ -111,7 +111,7 @@ def compute_load_cases(problem: Problem, x: np.ndarray | None = None) -> LoadCas
     model = build_model(problem, xs[None, :], params)
     opts = problem.options
     n_taxi = int(round(float(params["taxi.modes"][0])))
-    n_max = max(int(opts.get("landing_modes", 1)), int(opts.get("gust_modes", 1)), n_taxi)
+    n_max = max(int(opts["landing_modes"]), int(opts["gust_modes"]), n_taxi)
     modes = model.modes(n_max)
     return LoadCases(problem, landing_of_model(model, params, opts, modes),
                      taxi_of_model(model, params, opts, modes),
@@ -197,7 +197,7 @@ def write_plots(cases: LoadCases, folder: str | Path) -> list[Path]:
     assert taxi.stress is not None and taxi.tire_force is not None and taxi.runway is not None
     assert cases.taxi.tip_deflection is not None
     static = taxi.tire_force[0, :, 0]
-    figure(f"taxiing ({cases.problem.options.get('runway_profile', 'one_minus_cosine')} runway)",
+    figure(f"taxiing ({cases.problem.options['runway_profile']} runway)",
            taxi.t, [(from_si(taxi.tire_force[0, 0] - static[0], fu),
                      f"main gear (static {float(from_si(static[0], fu)):.5g} {fu})"),
                     (from_si(taxi.tire_force[0, 1] - static[1], fu),

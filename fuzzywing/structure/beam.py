@@ -506,5 +506,5 @@ def build(problem: Problem, x: np.ndarray, params: Mapping[str, np.ndarray]) -> 
     return BeamWing(c, t, params["geometry.semispan"], params["material.youngs_modulus"],
                     params["material.shear_modulus"], params["material.density"],
                     params["geometry.solidity"],
-                    section_model=str(opts.get("section_model", "cavity")),
-                    n_elements=int(opts.get("beam_elements", 20)))
+                    section_model=str(opts["section_model"]),
+                    n_elements=int(opts["beam_elements"]))

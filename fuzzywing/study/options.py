@@ -92,7 +92,6 @@ class StudyOptions:
     reliability: float | None = None
     recheck_samples: int = 10_000
     workers: int = 1
-    extra: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         checks = [("method", OPTIMIZERS), ("ordering", ORDERINGS), ("statistic", STATISTICS),

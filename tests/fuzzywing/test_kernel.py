@@ -164,3 +164,42 @@ def test_nominal_parameter_arrays_are_made_per_call(problem):
     again = fw.load_problem("example1")  # another Problem object: its own data
     assert fw.analyze(again, analyses=CORE)["flutter_mach"][0] == \
         fw.analyze(problem, analyses=CORE)["flutter_mach"][0]
+
+
+def test_unknown_option_override_is_an_error_with_the_close_match(problem):
+    with pytest.raises(UnknownNameError, match=r"unknown option 'flutter_modez' \(did you mean "
+                                               r"'flutter_modes'\?\)"):
+        fw.analyze(problem, analyses=("modal",), options={"flutter_modez": 6})
+
+
+@pytest.mark.parametrize("key,value,needle", [
+    ("gust_aero", "quasi-steady", "did you mean 'quasi_steady'"),
+    ("flutter_modes", "6", "expected int"),
+    ("trim_inertia_relief", 1, "expected bool"),
+    ("flutter_damping", float("nan"), "finite"),
+])
+def test_bad_option_override_values_are_errors_naming_the_option(problem, key, value, needle):
+    with pytest.raises(DomainError, match=needle) as info:
+        fw.analyze(problem, analyses=("modal",), options={key: value})
+    assert key in str(info.value)
+
+
+def test_the_load_case_mode_counts_and_gust_aerodynamics_are_options(tmp_path):
+    # landing_modes, gust_modes and gust_aero were read by the analyses but not declared, so a
+    # problem file could not set them
+    from importlib.resources import files
+
+    text = (files("fuzzywing") / "problems" / "example1.toml").read_text()
+    path = tmp_path / "p.toml"
+    path.write_text(text.replace("\n[options]\n", '\n[options]\nlanding_modes = 2\ngust_modes = 3\n'
+                                                  'gust_aero = "quasi_steady"\n', 1))
+    p = fw.load_problem(path)
+    assert (p.options["landing_modes"], p.options["gust_modes"], p.options["gust_aero"]) == \
+        (2, 3, "quasi_steady")
+    base = fw.load_problem("example1")
+    assert (base.options["landing_modes"], base.options["gust_modes"],
+            base.options["gust_aero"]) == (1, 1, "unsteady")
+    # and they reach the analysis: the quasi-steady gust differs from the unsteady one
+    a = fw.analyze(p, analyses=("gust",))["stress_gust"][0]
+    b = fw.analyze(base, analyses=("gust",))["stress_gust"][0]
+    assert a != pytest.approx(b, rel=1e-3)

@@ -245,7 +245,7 @@ def layout_from_problem(problem: Any, params: Mapping[str, Any] | None = None) -
                       values["trailing_edge_y"], values["trailing_edge_x"])
         extra: dict[str, Any] = {k: values[k] for k in (
             "engine_span_fraction", "engine_chord_fraction", "thickness_ratio") if k in values}
-        extra["fuel_distribution"] = str(problem.options.get("fuel_distribution", "area"))
+        extra["fuel_distribution"] = str(problem.options["fuel_distribution"])
         layout = Layout(pf, values["spar_fractions"], values["rib_fractions"],
                         values["skin_region_fractions"], values["depth_ratio"], **extra)
     except DomainError as exc:

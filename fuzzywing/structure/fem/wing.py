@@ -435,12 +435,12 @@ def build(problem: Any, x: np.ndarray, params: Mapping[str, Any]) -> FEWing:
     layout = layout_from_problem(problem, params)
     p = {**problem.nominal(), **dict(params)}
     opts = problem.options
-    level = int(opts.get("refinement", 0))
+    level = int(opts["refinement"])
     shear = p.get("material.shear_modulus") if "material.shear_modulus" in problem.params else None
     wing = FEWing(layout, x, p["material.youngs_modulus"], p["material.density"],
                   p.get("material.poissons_ratio", 0.3),
                   np.asarray(p.get("masses.engines", 0.0)) / G0 / 2.0,
                   np.asarray(p.get("masses.fuel", 0.0)) / G0 / 2.0,
                   shear_modulus=shear, level=level, names=problem.design.names)
-    wing.prefetch_modes = max(int(opts.get("flutter_modes", 4)), 2)
+    wing.prefetch_modes = max(int(opts["flutter_modes"]), 2)
     return wing
