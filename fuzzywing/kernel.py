@@ -273,7 +273,10 @@ def _prepared(problem: Problem) -> _Prepared:
     if entry is not None and entry[0]() is problem:
         return entry[1]
     out = _Prepared(problem)
-    _PREPARED[key] = (weakref.ref(problem, lambda _ref, key=key: _PREPARED.pop(key, None)), out)
+    def forget(_ref: weakref.ref[Problem], key: int = key) -> None:
+        _PREPARED.pop(key, None)
+
+    _PREPARED[key] = (weakref.ref(problem, forget), out)
     return out
 
 

@@ -230,7 +230,7 @@ class Problem:
 
     def value(self, key: str) -> float:
         """Nominal SI value of the scalar parameter ``key``."""
-        return float(self.params[key].value)  # type: ignore[arg-type]
+        return float(self.params[key].value)
 
     def uncertain_keys(self) -> tuple[str, ...]:
         """Scalar parameters that carry an uncertainty declaration."""

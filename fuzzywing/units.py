@@ -9,13 +9,14 @@ from __future__ import annotations
 
 import re
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 import pint
 
 __all__ = ["G0", "from_si", "parse_quantity", "si_unit_of", "to_si", "ureg"]
 
-ureg = pint.UnitRegistry()
+ureg: pint.UnitRegistry = pint.UnitRegistry()
 _NUMBER_FIRST = re.compile(r"^\s*[-+]?(\d|\.\d|nan\b|inf\b)", re.IGNORECASE)
 """The package's single unit registry (mixing registries is an error in pint)."""
 
@@ -38,7 +39,7 @@ def parse_quantity(text: str) -> pint.Quantity:
         raise ValueError(f"cannot parse {text!r} as a quantity: it must start with a number, "
                          f"e.g. '1.6 ft'")
     try:
-        q = ureg.Quantity(text.strip())
+        q: Any = ureg.Quantity(text.strip())
     except Exception as exc:  # pint raises several unrelated types for bad strings
         raise ValueError(f"cannot parse {text!r} as a quantity: {exc}") from exc
     if not isinstance(q, ureg.Quantity):  # a bare number parses to a Python float

@@ -496,7 +496,7 @@ def batched_locked_taxi(*, ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: 
     thresh = lower * (1.0 + 1e-12)
     cand: list[list[tuple[np.ndarray, np.ndarray]]] = [[] for _ in range(b)]  # (q, bound)
     count = np.zeros(b, dtype=int)
-    for idx, sb, ckpt, rr_at in subs:
+    for idx, sb, ckpt, runway_at in subs:
         lim = fr[idx] * (1.0 + CHECK_TOL) + CHECK_TOL
         for ci in np.flatnonzero(need[idx].any(axis=0)).tolist():
             k0 = starts[ci]
@@ -504,7 +504,7 @@ def batched_locked_taxi(*, ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: 
             ke = min(k0 + CHUNK, k1 - 1)
             sidx = idx[rows]
             xi = ckpt[rows, ci].copy()
-            rr = rr_at(k0, ke)[rows]
+            rr = runway_at(k0, ke)[rows]
             y = sb.run_chunk(xi, rr, rows)
             out = sb.outputs(y, rr, rows)
             q = out[:, :n]
@@ -514,14 +514,14 @@ def batched_locked_taxi(*, ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: 
                          & np.all(tire >= -CHECK_TOL * t0[sidx][:, :, None], axis=(1, 2)))
             pm = per_mode[sidx][:, None, :]
             a_s = np.matmul(d_end[sidx][:, None, :], q)[:, 0] / dd_end[sidx][:, None]
-            tight = np.minimum(
+            bound_q = np.minimum(
                 np.matmul(pm, np.abs(q))[:, 0],
                 np.abs(a_s) * lower[sidx][:, None]
                 + np.matmul(pm, np.abs(q - a_s[:, None, :] * d_end[sidx][:, :, None]))[:, 0])
-            keep = tight > thresh[sidx][:, None]
+            keep = bound_q > thresh[sidx][:, None]
             for j in np.flatnonzero(keep.any(axis=1)).tolist():
                 sel = keep[j]
-                cand[int(sidx[j])].append((q[j][:, sel].T, tight[j, sel]))
+                cand[int(sidx[j])].append((q[j][:, sel].T, bound_q[j, sel]))
                 count[sidx[j]] += int(sel.sum())
     peak_tire = tmax.copy()
     fallback = ~good | (~ok if method != "linear" else np.zeros(b, dtype=bool))
@@ -532,28 +532,28 @@ def batched_locked_taxi(*, ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: 
     # gives its own lower bound and candidates ------------------------------------------------
     converged = True
     hist: dict[int, np.ndarray] = {}
-    for sidx in np.flatnonzero(fallback).tolist():
-        r_s = _runway_chunk(profile, v[sidx:sidx + 1], dist[sidx:sidx + 1], t)[0]
-        x_s, tire_s, _, locked[sidx], stepped[sidx], conv = simulate(int(sidx), r_s)
+    for si in np.flatnonzero(fallback).tolist():
+        r_s = _runway_chunk(profile, v[si:si + 1], dist[si:si + 1], t)[0]
+        x_s, tire_s, _, locked[si], stepped[si], conv = simulate(int(si), r_s)
         converged = converged and conv
-        peak_tire[sidx] = tire_s.max(axis=1)
-        hist[sidx] = np.asarray(x_s[iq:])
-        cand[sidx], count[sidx] = [], 0
+        peak_tire[si] = tire_s.max(axis=1)
+        hist[si] = np.asarray(x_s[iq:])
+        cand[si], count[si] = [], 0
     if hist:
         probe = np.zeros((b, n, 1))
-        for sidx, q_s in hist.items():
-            probe[sidx, :, 0] = q_s[:, np.argmax(per_mode[sidx] @ np.abs(q_s))]
+        for si, q_s in hist.items():
+            probe[si, :, 0] = q_s[:, np.argmax(per_mode[si] @ np.abs(q_s))]
         s_probe = stress_history(stress, probe)[:, 0]
-        for sidx, q_s in hist.items():
-            d_s, best_s = probe[sidx, :, 0], s_probe[sidx]
-            peak[sidx] = best_s
+        for si, q_s in hist.items():
+            d_s, best_s = probe[si, :, 0], s_probe[si]
+            peak[si] = best_s
             a_s = (d_s @ q_s) / max(float(d_s @ d_s), np.finfo(float).tiny)
-            tight = np.minimum(per_mode[sidx] @ np.abs(q_s), np.abs(a_s) * best_s
-                               + per_mode[sidx] @ np.abs(q_s - a_s[None, :] * d_s[:, None]))
-            keep = tight > best_s * (1.0 + 1e-12)
+            bound_q = np.minimum(per_mode[si] @ np.abs(q_s), np.abs(a_s) * best_s
+                                 + per_mode[si] @ np.abs(q_s - a_s[None, :] * d_s[:, None]))
+            keep = bound_q > best_s * (1.0 + 1e-12)
             if np.any(keep):
-                cand[sidx] = [(q_s[:, keep].T, tight[keep])]
-                count[sidx] = int(keep.sum())
+                cand[si] = [(q_s[:, keep].T, bound_q[keep])]
+                count[si] = int(keep.sum())
 
     # -- exact stress at the candidates, largest bound first, until the bound of the next is
     # below the best value found (blocks of columns over the batch, doubling) -----------------
@@ -570,12 +570,12 @@ def batched_locked_taxi(*, ma: np.ndarray, ca: np.ndarray, ka: np.ndarray, mg_: 
             bs_.append(np.zeros(0))
     pos, width = 0, 16
     while True:
-        rows = [s_ for s_ in np.flatnonzero(count > pos).tolist()
+        live = [s_ for s_ in np.flatnonzero(count > pos).tolist()
                 if bs_[s_][pos] > peak[s_] * (1.0 + 1e-12)]
-        if not rows:
+        if not live:
             break
         qc = np.zeros((b, n, width))
-        for s_ in rows:
+        for s_ in live:
             blk = qs[s_][pos:pos + width]
             qc[s_, :, :blk.shape[0]] = blk.T
         peak = np.maximum(peak, stress_history(stress, qc).max(axis=1))

@@ -692,10 +692,10 @@ def _batched_foh_response(a: np.ndarray, bmat: np.ndarray, u: np.ndarray,
     weight = np.where(lamk.imag > 0.0, 2.0, 1.0) * kmask
     vw = np.take_along_axis(vec[:, :rows, :], order[:, None, :], axis=2) * weight[:, None, :]
     # Re(vw xi) = [Re vw, -Im vw] . [Re xi, Im xi], the parts interleaved as numpy stores them
-    wri = np.empty((b, rows, nk, 2))
-    wri[..., 0] = vw.real
-    wri[..., 1] = -vw.imag
-    wri = wri.reshape(b, rows, 2 * nk)
+    parts = np.empty((b, rows, nk, 2))
+    parts[..., 0] = vw.real
+    parts[..., 1] = -vw.imag
+    wri = parts.reshape(b, rows, 2 * nk)
     # the input of a discrete gust ends with the gust's passage: the drive is formed for the
     # steps up to the last nonzero input only (time-major for the loop; the input is real, so
     # its real and imaginary parts are two real products)

@@ -206,6 +206,8 @@ def write_plots(cases: LoadCases, folder: str | Path) -> list[Path]:
            "taxiing.png", extra=(from_si(taxi.runway[0, 0], lu), from_si(taxi.runway[0, 1], lu),
                                  "runway under main gear"))
     disc = cases.gust.discrete
+    # compute_load_cases keeps the histories
+    assert disc.stress is not None and cases.gust.tip_deflection is not None
     vu = _velocity_unit(lu)
     figure("discrete 1-cosine gust", disc.t[0], [(from_si(disc.gust_velocity[0], vu), "gust")],
            f"gust velocity [{vu}]", disc.stress[0], cases.gust.tip_deflection[0], "gust.png")

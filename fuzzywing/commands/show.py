@@ -41,14 +41,14 @@ def format_problem(prob: Problem) -> str:
             vals = ", ".join(_fmt(float(from_si(v, par.unit))) for v in par.value)  # type: ignore[union-attr]
             lines.append(f"  {name:<32} [{vals}] {par.unit}")
             continue
-        shown = float(from_si(float(par.value), par.unit))  # type: ignore[arg-type]
+        shown = float(from_si(float(par.value), par.unit))
         lo, hi = par.fuzzy.cut(0.0)
         fz = f"{par.fuzzy.kind} [{_fmt(float(from_si(lo, par.unit)))}, " \
              f"{_fmt(float(from_si(hi, par.unit)))}]"
         ds = par.distribution
         dist = f"{ds.kind} cov={ds.cov:g}" if ds is not None else ""
         lines.append(f"  {name:<32} {_fmt(shown):>14} {par.unit or '-':<22} "
-                     f"{_fmt(float(par.value)):>14}  {fz:<28} {dist}")  # type: ignore[arg-type]
+                     f"{_fmt(float(par.value)):>14}  {fz:<28} {dist}")
     lines += ["", "design variables", "-" * 80,
               f"  {'name':<6} {'symbol':<7} {'initial':>10} {'lower':>10} {'upper':>10} "
               f"{'tolerance':>10} unit   description"]

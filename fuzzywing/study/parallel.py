@@ -118,8 +118,8 @@ def study_workers(workers: Workers | None, count: int) -> Iterator[Workers | Non
 
 def _outputs_task(problem: Problem, x: np.ndarray, params: Mapping[str, np.ndarray],
                   options: Mapping[str, Any] | None) -> dict[str, np.ndarray]:
-    kw = {"options": dict(options)} if options else {}
-    return response_outputs(analyze(problem, x=x, params=params, **kw))
+    return response_outputs(analyze(problem, x=x, params=params,
+                                    options=dict(options) if options else None))
 
 
 def kernel_outputs(problem: Problem, x: np.ndarray, params: Mapping[str, Any] | None = None,

@@ -55,8 +55,9 @@ def _level_task(source: str, options: dict[str, Any], workers: Workers | None = 
                 ) -> dict[str, Any]:
     """Run one level (in this process or a worker); returns its JSON summary."""
     problem = load_problem(source)
-    opts = StudyOptions(**{k: (tuple(v) if k == "uncertain" and isinstance(v, list) else v)
-                           for k, v in options.items()})
+    fields: dict[str, Any] = {k: (tuple(v) if k == "uncertain" and isinstance(v, list) else v)
+                              for k, v in options.items()}
+    opts = StudyOptions(**fields)
     result = optimize_interval(problem, opts, workers=workers)
     summary = result.summary()
     summary["x_si"] = result.x.tolist()
