@@ -66,6 +66,10 @@ class Response:
         ``g_i`` (B,) by limit name; feasible where ``<= 0``.
     design_units : tuple of str
         The paper's unit of each design variable.
+    objects : dict[str, Any]
+        The analysis objects asked for with ``analyze(..., keep=...)``, by analysis name: the
+        :class:`~fuzzywing.analysis.flutter.FlutterResult`, the trim result, and the landing,
+        taxiing and gust cases with their time histories.
 
     """
 
@@ -77,6 +81,7 @@ class Response:
     display_units: dict[str, str]
     constraints: dict[str, np.ndarray]
     design_units: tuple[str, ...] = field(default=())
+    objects: dict[str, Any] = field(default_factory=dict, repr=False)
 
     @property
     def batch(self) -> int:
@@ -459,7 +464,7 @@ def analysis_context(problem: Problem, x: Any = None, params: Mapping[str, Any] 
 
 def analyze(problem: Problem, x: Any = None, params: Mapping[str, Any] | None = None, *,
             options: Mapping[str, Any] | None = None, analyses: Iterable[str] | None = None,
-            chunk_size: int = DEFAULT_CHUNK) -> Response:
+            chunk_size: int = DEFAULT_CHUNK, keep: Iterable[str] = ()) -> Response:
     """Analyse designs ``x`` of ``problem`` with parameter values ``params``.
 
     Parameters
@@ -479,6 +484,10 @@ def analyze(problem: Problem, x: Any = None, params: Mapping[str, Any] | None = 
         applies to the problem's model.
     chunk_size : int
         Samples per chunk of a large batch.
+    keep : iterable of str, optional
+        Analyses whose objects to return in :attr:`Response.objects` (``"trim"``,
+        ``"flutter"``, ``"landing"``, ``"taxiing"``, ``"gust"``); the load cases then keep
+        their stress histories. For a batch of one chunk.
 
     Returns
     -------
@@ -501,13 +510,20 @@ def analyze(problem: Problem, x: Any = None, params: Mapping[str, Any] | None = 
             raise UnknownNameError(f"analysis for model {problem.model!r}", n,
                                    [a for a, e in ANALYSES.items()
                                     if e.applies_to(problem.model)])
+    kept = frozenset(keep)
+    for n in sorted(kept - set(names)):
+        raise UnknownNameError("analysis to keep (not among those run)", n, names)
+    if kept and batch > chunk_size:
+        raise DomainError(f"keep= returns the analysis objects of one chunk; the batch has "
+                          f"{batch} samples, more than chunk_size = {chunk_size}",
+                          quantity="keep")
     pieces: list[dict[str, np.ndarray]] = []
     for start in range(0, batch, max(int(chunk_size), 1)):
         sl = slice(start, min(start + int(chunk_size), batch))
         sub = pvals if (sl.start == 0 and sl.stop == batch) else \
             pvals.chunk(sl, sl.stop - sl.start)
         model = build_model(problem, xs[sl], sub)
-        ctx = AnalysisContext(problem, model, xs[sl], sub, problem.options)
+        ctx = AnalysisContext(problem, model, xs[sl], sub, problem.options, keep=kept)
         for n in names:
             out = ANALYSES[n].func(ctx)
             ctx.results.update(out)
@@ -519,5 +535,7 @@ def analyze(problem: Problem, x: Any = None, params: Mapping[str, Any] | None = 
         units.update(ANALYSES[n].responses)
     units = {k: units.get(k, "dimensionless") for k in values}
     display = prepared.display_units(units)
+    objects = {n: ctx.store[n] for n in kept}  # one chunk: the last context is the only one
     return Response(problem.name, problem.design.names, np.array(xs), values, units, display,
-                    _constraints(values, pvals, problem.options), problem.design.units)
+                    _constraints(values, pvals, problem.options), problem.design.units,
+                    objects)

@@ -1023,7 +1023,7 @@ def gust_analysis(ctx: AnalysisContext) -> dict[str, np.ndarray]:
     """Gust of ``[gust]``: the larger of the discrete-gust and power-spectral stresses."""
     case = gust_of_model(ctx.model, ctx.params, ctx.options,
                          modes=ctx.modes(int(ctx.options["gust_modes"])),
-                         keep_stress=False)
+                         keep_stress="gust" in ctx.keep)
     ctx.store["gust"] = case
     return {"stress_gust": np.maximum(case.discrete.max_stress, case.psd.design_stress),
             "stress_gust_discrete": case.discrete.max_stress,

@@ -852,7 +852,7 @@ def landing_analysis(ctx: AnalysisContext) -> dict[str, np.ndarray]:
     """Landing impact of ``[landing]``: maximum wing stress, tire force and deflection."""
     case = landing_of_model(ctx.model, ctx.params, ctx.options,
                             modes=ctx.modes(int(ctx.options["landing_modes"])),
-                            keep_stress=False)
+                            keep_stress="landing" in ctx.keep)
     ctx.store["landing"] = case
     return {"stress_landing": case.result.max_stress,
             "landing_tire_force": case.result.max_tire_force,

@@ -84,8 +84,12 @@ class AnalysisContext:
     options: Mapping[str, Any]
     results: dict[str, np.ndarray] = field(default_factory=dict)
     _modal: ModalResult | None = field(default=None, repr=False)
-    #: Scratch space for analyses to share intermediate arrays (e.g. the trim state).
+    #: Scratch space for analyses to share intermediate arrays (e.g. the trim state); each
+    #: analysis leaves its result object under its own name.
     store: dict[str, Any] = field(default_factory=dict, repr=False)
+    #: Analyses whose objects the caller keeps (:func:`fuzzywing.analyze`'s ``keep``): the
+    #: load cases then keep their stress histories.
+    keep: frozenset[str] = frozenset()
 
     @property
     def batch(self) -> int:

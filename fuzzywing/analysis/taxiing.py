@@ -761,7 +761,7 @@ def taxi_analysis(ctx: AnalysisContext) -> dict[str, np.ndarray]:
     """Taxiing over the runway of ``[options].runway_profile``: maximum wing stress."""
     n = int(round(float(np.asarray(ctx.params["taxi.modes"]).reshape(-1)[0])))
     case = taxi_of_model(ctx.model, ctx.params, ctx.options, modes=ctx.modes(n),
-                         keep_stress=False)
+                         keep_stress="taxiing" in ctx.keep)
     ctx.store["taxiing"] = case
     return {"stress_taxi": case.result.max_stress,
             "taxi_tire_force": case.result.max_tire_force[:, 0],

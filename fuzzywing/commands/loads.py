@@ -15,10 +15,11 @@ from typing import Any
 
 import numpy as np
 
-from fuzzywing.analysis.gust import GustCase, gust_of_model
-from fuzzywing.analysis.landing import LandingCase, landing_of_model
-from fuzzywing.analysis.taxiing import TaxiCase, taxi_of_model
+from fuzzywing.analysis.gust import GustCase
+from fuzzywing.analysis.landing import LandingCase
+from fuzzywing.analysis.taxiing import TaxiCase
 from fuzzywing.exceptions import DomainError, UnknownNameError
+from fuzzywing.kernel import analyze
 from fuzzywing.problem import Problem, load_problem
 from fuzzywing.units import from_si, parse_quantity, to_si
 
@@ -92,30 +93,18 @@ def _velocity_unit(length_unit: str) -> str:
     return f"{length_unit}/s" if length_unit in ("ft", "in", "m") else "m/s"
 
 
-def _params(problem: Problem) -> dict[str, np.ndarray]:
-    """Nominal parameters as arrays (1,) (list-valued data such as polylines unchanged)."""
-    out: dict[str, np.ndarray] = {}
-    for key, par in problem.params.items():
-        out[key] = par.value if isinstance(par.value, np.ndarray) else np.array([par.value])
-    return out
-
-
 def compute_load_cases(problem: Problem, x: np.ndarray | None = None) -> LoadCases:
-    """Run landing, taxiing and gust for one design ``x`` [SI] (default: the initial design)."""
-    from fuzzywing.structure import build_model
+    """Run landing, taxiing and gust for one design ``x`` [SI] (default: the initial design).
 
+    The kernel's own analyses (:func:`fuzzywing.analyze` with ``keep``), their cases with the
+    time histories.
+    """
     xs = problem.design.x0 if x is None else np.asarray(x, float)
     if xs.shape != (len(problem.design),) or not np.all(np.isfinite(xs)):
         raise DomainError(f"x must be {len(problem.design)} finite numbers", quantity="x")
-    params = _params(problem)
-    model = build_model(problem, xs[None, :], params)
-    opts = problem.options
-    n_taxi = int(round(float(params["taxi.modes"][0])))
-    n_max = max(int(opts["landing_modes"]), int(opts["gust_modes"]), n_taxi)
-    modes = model.modes(n_max)
-    return LoadCases(problem, landing_of_model(model, params, opts, modes),
-                     taxi_of_model(model, params, opts, modes),
-                     gust_of_model(model, params, opts, modes))
+    cases = ("landing", "taxiing", "gust")
+    objects = analyze(problem, xs, analyses=cases, keep=cases).objects
+    return LoadCases(problem, objects["landing"], objects["taxiing"], objects["gust"])
 
 
 def format_loads(cases: LoadCases) -> str:

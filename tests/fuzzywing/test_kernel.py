@@ -203,3 +203,24 @@ def test_the_load_case_mode_counts_and_gust_aerodynamics_are_options(tmp_path):
     a = fw.analyze(p, analyses=("gust",))["stress_gust"][0]
     b = fw.analyze(base, analyses=("gust",))["stress_gust"][0]
     assert a != pytest.approx(b, rel=1e-3)
+
+
+def test_keep_returns_the_analysis_objects(problem):
+    from fuzzywing.analysis.flutter import FlutterResult
+
+    r = fw.analyze(problem, analyses=("flutter", "landing"), keep=("flutter", "landing"))
+    flutter, landing = r.objects["flutter"], r.objects["landing"]
+    assert isinstance(flutter, FlutterResult)
+    assert flutter.mach[0] == r["flutter_mach"][0]
+    # a kept load case keeps its stress history, whose peak is the response
+    assert landing.result.stress is not None
+    assert landing.result.stress.max() == pytest.approx(r["stress_landing"][0], rel=1e-9)
+    assert fw.analyze(problem, analyses=("landing",)).objects == {}
+
+
+def test_keep_of_an_analysis_not_run_or_of_many_chunks_is_an_error(problem):
+    with pytest.raises(UnknownNameError, match="gust"):
+        fw.analyze(problem, analyses=("flutter",), keep=("gust",))
+    with pytest.raises(DomainError, match="chunk"):
+        fw.analyze(problem, np.tile(problem.design.x0, (3, 1)), analyses=("flutter",),
+                   keep=("flutter",), chunk_size=2)
