@@ -4,6 +4,18 @@ import numpy as np
 import pytest
 
 
+def nominal(problem):
+    """Nominal parameters of a batch of one: scalars as arrays (1,), list-valued data as is."""
+    return {k: (p.value if isinstance(p.value, np.ndarray) else np.array([p.value]))
+            for k, p in problem.params.items()}
+
+
+@pytest.fixture(scope="session")
+def nominal_params():
+    """The function :func:`nominal` (nominal parameters of a batch of one)."""
+    return nominal
+
+
 @pytest.fixture
 def varied_example1():
     """Factory ``make(b, seed, keys) -> (problem, model, params)``: ``b`` varied Example 1 beams.
@@ -12,7 +24,6 @@ def varied_example1():
     their nominal values (seeded), the other parameters nominal; ``params`` is a plain dict.
     """
     from fuzzywing import load_problem
-    from fuzzywing.commands.loads import _params
     from fuzzywing.structure import build_model
 
     def make(b, seed, keys):
@@ -20,7 +31,7 @@ def varied_example1():
         rng = np.random.default_rng(seed)
         x0 = prob.design.x0
         x = x0[None, :] * (1 + 0.05 * rng.uniform(-1, 1, (b, x0.size)))
-        params = dict(_params(prob))
+        params = nominal(prob)
         for key in keys:
             params[key] = np.asarray(params[key], float) * (1 + 0.02 * rng.uniform(-1, 1, b))
         return prob, build_model(prob, x, params), params

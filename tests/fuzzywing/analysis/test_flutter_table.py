@@ -33,12 +33,10 @@ def summary(problem):
 
 
 @pytest.fixture(scope="module")
-def system(problem):
+def system(problem, nominal_params):
     """Example 1's aeroelastic system at the initial design, made here from the kernel's parts."""
-    from fuzzywing.commands.loads import _params
-
     x = problem.design.x0[None, :]
-    params = _params(problem)
+    params = nominal_params(problem)
     ctx = AnalysisContext(problem, build_model(problem, x, params), x, params, problem.options)
     return flutter_system(ctx)
 

@@ -345,17 +345,16 @@ def test_batched_matrix_exponential_matches_the_single_matrix_routine():
         np.testing.assert_allclose(out[i], expm_small(a[i]), rtol=1e-12, atol=1e-14)
 
 
-def test_kernel_gust_maximum_without_the_history_equals_the_history_maximum():
+def test_kernel_gust_maximum_without_the_history_equals_the_history_maximum(nominal_params):
     # the registered analysis skips the stress history and finds its maximum by the exact
     # bounded search: the same value as the maximum of the full history
     from fuzzywing import load_problem
     from fuzzywing.analysis.gust import gust_of_model
-    from fuzzywing.commands.loads import _params
     from fuzzywing.kernel import analyze
     from fuzzywing.structure import build_model
 
     prob = load_problem("example1")
-    params = _params(prob)
+    params = nominal_params(prob)
     model = build_model(prob, prob.design.x0[None, :], params)
     opts = {**prob.options, "gust_modes": 3}
     full = gust_of_model(model, params, opts, model.modes(3)).discrete
