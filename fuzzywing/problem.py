@@ -11,7 +11,9 @@ the file, the key path, what was expected and what was found.
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
+import hashlib
 import math
 import tomllib
 from collections.abc import Mapping
@@ -49,6 +51,7 @@ __all__ = [
     "Problem",
     "builtin_problems",
     "load_problem",
+    "problem_from_text",
 ]
 
 _TOP_SECTIONS = ("problem", "material", "masses", "flight", "geometry", "landing", "gust", "taxi",
@@ -218,11 +221,21 @@ class Problem:
     reliability: float
     paper: PaperReference
     raw: Mapping[str, Any] = field(repr=False, default_factory=dict)
+    #: The problem file's text, as read: what a pickled problem carries.
+    text: str = field(repr=False, default="")
 
-    def __reduce__(self) -> tuple[Any, tuple[str]]:
-        # Pickled as its source file (re-read on unpickling), so a Problem travels to process
-        # pools and Dask workers; its mapping proxies cannot be pickled themselves.
-        return (load_problem, (self.source,))
+    @property
+    def fingerprint(self) -> str:
+        """SHA-256 of :attr:`text` (hex): the identity of the problem's data."""
+        return hashlib.sha256(self.text.encode("utf-8")).hexdigest()
+
+    def __reduce__(self) -> tuple[Any, tuple[str, str, str, dict[str, Any]]]:
+        # Pickled by content: the file's text, its fingerprint and the options (which
+        # dataclasses.replace may have changed), so that a worker, on this host or another,
+        # rebuilds this very problem whatever became of the file; the mapping proxies cannot
+        # be pickled themselves.
+        return (_unpickle_problem, (self.text, self.fingerprint, self.source,
+                                    dict(self.options)))
 
     def nominal(self) -> dict[str, float | np.ndarray]:
         """Nominal values of every parameter, by dotted key, in SI."""
@@ -251,6 +264,33 @@ def builtin_problems() -> dict[str, Path]:
     return {Path(str(p)).stem: Path(str(p)) for p in folder.iterdir() if str(p).endswith(".toml")}
 
 
+def _unpickle_problem(text: str, fingerprint: str, source: str,
+                      options: dict[str, Any]) -> Problem:
+    """Rebuild a pickled problem from its text, checked against its fingerprint."""
+    if hashlib.sha256(text.encode("utf-8")).hexdigest() != fingerprint:
+        raise ProblemFileError("pickled problem: its text does not match its fingerprint",
+                               path=source)
+    problem = problem_from_text(text, source)
+    if dict(problem.options) != options:
+        problem = dataclasses.replace(problem, options=MappingProxyType(options))
+    return problem
+
+
+def problem_from_text(text: str, source: str = "<text>") -> Problem:
+    """Load a problem from the text of a problem file; ``source`` names it in messages.
+
+    Raises
+    ------
+    ProblemFileError
+        If the text is not valid TOML or does not validate.
+    """
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ProblemFileError(f"malformed TOML: {exc}", path=source) from exc
+    return dataclasses.replace(_Loader(data, source).problem(), text=text)
+
+
 def load_problem(name_or_path: str | Path) -> Problem:
     """Load a built-in problem by name (``"example1"``) or any problem file by path.
 
@@ -271,11 +311,10 @@ def load_problem(name_or_path: str | Path) -> Problem:
                 f"no such problem file or built-in problem (built-in: {', '.join(sorted(builtin))})"
                 + hint, path=text_name)
     try:
-        with open(path, "rb") as fh:
-            data = tomllib.load(fh)
-    except tomllib.TOMLDecodeError as exc:
-        raise ProblemFileError(f"malformed TOML: {exc}", path=str(path)) from exc
-    return _Loader(data, str(path)).problem()
+        text = Path(path).read_bytes().decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ProblemFileError(f"not a UTF-8 text file: {exc}", path=str(path)) from exc
+    return problem_from_text(text, str(path))
 
 
 def _suggest(name: str, choices: Any) -> str:

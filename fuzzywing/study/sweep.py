@@ -7,8 +7,9 @@ a level's result is written (atomically) to ``DIR/level_<alpha>.json`` as soon a
 they were made with the same problem data and options (``DIR/manifest.json``).
 
 With an ``executor`` (any :class:`concurrent.futures.Executor`, e.g. a Dask client's
-``get_executor()``) the levels run in parallel; each task receives the problem file's path and
-the options (a :class:`~fuzzywing.problem.Problem` is rebuilt in the worker).
+``get_executor()``) the levels run in parallel; each task receives the problem, pickled by
+content (the file's text and its fingerprint, checked in the worker), and the options, so a
+worker on any host runs the problem that was loaded, whatever became of its file.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ import pandas as pd
 from fuzzywing._version import __version__
 from fuzzywing.exceptions import FuzzyWingError
 from fuzzywing.io import atomic_write_json, atomic_write_text
-from fuzzywing.problem import Problem, load_problem
+from fuzzywing.problem import Problem
 from fuzzywing.study.interval import optimize_interval
 from fuzzywing.study.options import StudyOptions
 from fuzzywing.study.parallel import Workers, worker_pool
@@ -44,17 +45,19 @@ def level_path(out: Path, alpha: float) -> Path:
 
 
 def _fingerprint(problem: Problem, options: StudyOptions) -> str:
-    data = Path(problem.source).read_bytes()
+    data = problem.text.encode("utf-8")
     # alpha varies by level; the worker count changes the speed, not the results
     opts = {k: v for k, v in options.to_dict().items() if k not in ("alpha", "workers")}
     return hashlib.sha256(data + json.dumps(opts, sort_keys=True,
                                             default=str).encode()).hexdigest()[:16]
 
 
-def _level_task(source: str, options: dict[str, Any], workers: Workers | None = None
+def _level_task(problem: Problem, options: dict[str, Any], workers: Workers | None = None
                 ) -> dict[str, Any]:
-    """Run one level (in this process or a worker); returns its JSON summary."""
-    problem = load_problem(source)
+    """Run one level (in this process or a worker); returns its JSON summary.
+
+    ``problem`` travels to a worker by content (:meth:`Problem.__reduce__`).
+    """
     fields: dict[str, Any] = {k: (tuple(v) if k == "uncertain" and isinstance(v, list) else v)
                               for k, v in options.items()}
     opts = StudyOptions(**fields)
@@ -106,7 +109,7 @@ def run_sweep(problem: Problem, alphas: Sequence[float], options: StudyOptions |
     Parameters
     ----------
     problem : Problem
-        The problem (loaded from a file; workers reload it from ``problem.source``).
+        The problem (sent to workers by content, not by path).
     alphas : sequence of float
         Alpha levels in [0, 1].
     options : StudyOptions, optional
@@ -172,12 +175,11 @@ def run_sweep(problem: Problem, alphas: Sequence[float], options: StudyOptions |
             # levels in turn; their kernel batches on one pool of opts.workers processes
             with worker_pool(opts.workers if todo else 1) as pool:
                 for a in todo:
-                    store(a, _level_task(problem.source, opts.replace(alpha=a).to_dict(),
-                                         pool))
+                    store(a, _level_task(problem, opts.replace(alpha=a).to_dict(), pool))
                     bar.update()
         else:
             # levels in parallel, each in one process of the executor (no pools inside)
-            futures = {a: executor.submit(_level_task, problem.source,
+            futures = {a: executor.submit(_level_task, problem,
                                           opts.replace(alpha=a, workers=1).to_dict())
                        for a in todo}
             for a in todo:  # in level order: every level is stored as soon as it is awaited

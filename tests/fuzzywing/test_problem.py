@@ -256,3 +256,36 @@ def test_problem_pickles_through_its_file():
     p = load_problem("example1")
     q = pickle.loads(pickle.dumps(p))
     assert q.nominal() == p.nominal() and q.design == p.design
+
+
+def test_a_pickled_problem_carries_its_content_not_its_path(tmp_path):
+    # a problem travels to workers by its text and fingerprint: editing or removing the file
+    # after loading changes nothing, and options changed after loading survive the trip
+    import dataclasses
+    import pickle
+    from importlib.resources import files
+
+    path = tmp_path / "p.toml"
+    text = (files("fuzzywing") / "problems" / "example1.toml").read_text()
+    path.write_text(text)
+    prob = fuzzywing.load_problem(path)
+    prob = dataclasses.replace(prob, options={**prob.options, "beam_elements": 12})
+    blob = pickle.dumps(prob)
+    path.write_text(text.replace('density = "7.36e-4 lbf*s**2/ft**4"',
+                                 'density = "3.68e-2 lbf*s**2/ft**4"', 1))
+    again = pickle.loads(blob)
+    assert again.nominal() == prob.nominal() and again.options["beam_elements"] == 12
+    path.unlink()
+    again = pickle.loads(blob)
+    assert again.fingerprint == prob.fingerprint
+    assert fuzzywing.analyze(again, analyses=("modal",))["frequencies"][0, 0] == \
+        fuzzywing.analyze(prob, analyses=("modal",))["frequencies"][0, 0]
+
+
+def test_a_pickled_problem_whose_text_was_altered_is_refused():
+    from fuzzywing.problem import _unpickle_problem
+
+    prob = fuzzywing.load_problem("example1")
+    _, (text, fp, source, options) = prob.__reduce__()
+    with pytest.raises(ProblemFileError, match="fingerprint"):
+        _unpickle_problem(text.replace("0.075", "0.080", 1), fp, source, options)

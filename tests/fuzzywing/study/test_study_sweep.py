@@ -86,3 +86,27 @@ def test_thread_pool_gives_the_serial_results(example1, full, tmp_path):
 def test_bad_alphas(example1):
     with pytest.raises(FuzzyWingError, match="alpha levels must lie in"):
         run_sweep(example1, (0.0, 1.5), OPTS, progress=False)
+
+
+def test_dask_levels_use_the_loaded_problem_after_its_file_is_gone(full, tmp_path):
+    # the workers rebuild the problem from its pickled text, not from the path: the file is
+    # edited and then removed after loading, and the levels equal the serial ones
+    distributed = pytest.importorskip("distributed")
+    from importlib.resources import files
+
+    import fuzzywing
+
+    path = tmp_path / "p.toml"
+    text = (files("fuzzywing") / "problems" / "example1.toml").read_text()
+    path.write_text(text)
+    prob = fuzzywing.load_problem(path)
+    path.write_text(text.replace('density = "7.36e-4 lbf*s**2/ft**4"',
+                                 'density = "3.68e-2 lbf*s**2/ft**4"', 1))
+    path.unlink()
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        par = run_sweep(prob, (0.0, 1.0), OPTS, executor=client.get_executor(), progress=False)
+    serial = dict(zip(full.alphas, full.levels, strict=True))
+    for a, lv in zip(par.alphas, par.levels, strict=True):
+        assert lv["x"] == serial[a]["x"]
