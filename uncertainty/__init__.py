@@ -8,7 +8,9 @@ The package knows nothing of wings. Its parts:
 * :func:`propagate_interval` and the method registry of :mod:`uncertainty.propagation`
   ("arithmetic", "vertex", "sensitivity", "transformation", "optimization", "sampling", "auto").
 * :func:`propagate` with the modes :class:`Deterministic`, :class:`MonteCarlo` and
-  :class:`FuzzyAlphaCut`.
+  :class:`FuzzyAlphaCut`; the sample stream of a Monte Carlo run (:func:`draw_uniforms`,
+  common random numbers by seed) and binomial confidence intervals
+  (:func:`wilson_interval`, :func:`clopper_pearson_interval`).
 """
 
 from .exceptions import (
@@ -33,7 +35,15 @@ from .modes import (
     MonteCarlo,
     propagate,
 )
-from .montecarlo import Estimate, MonteCarloResult, ProbabilityEstimate
+from .montecarlo import (
+    SAMPLERS,
+    Estimate,
+    MonteCarloResult,
+    ProbabilityEstimate,
+    clopper_pearson_interval,
+    draw_uniforms,
+    wilson_interval,
+)
 from .propagation import (
     BoundKind,
     Box,
@@ -46,6 +56,7 @@ from .propagation import (
 
 __all__ = [
     "MODES",
+    "SAMPLERS",
     "BoundKind",
     "Box",
     "Deterministic",
@@ -73,8 +84,11 @@ __all__ = [
     "UnknownNameError",
     "as_interval",
     "available_methods",
+    "clopper_pearson_interval",
+    "draw_uniforms",
     "get_method",
     "propagate",
     "propagate_interval",
     "register_method",
+    "wilson_interval",
 ]

@@ -27,7 +27,7 @@ from fuzzywing.study.nlp import BatchedNLP
 from fuzzywing.study.options import StudyOptions
 from fuzzywing.study.parallel import Workers, kernel_outputs, study_workers
 from fuzzywing.study.result import StudyResult
-from uncertainty.montecarlo import draw_uniforms, wilson_interval
+from uncertainty import draw_uniforms, wilson_interval
 
 __all__ = ["optimize_probabilistic"]
 
