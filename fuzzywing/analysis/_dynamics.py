@@ -13,15 +13,16 @@ batch axis ``B`` (samples of designs or parameters). This module holds what they
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any
+from typing import Any, Protocol, cast, runtime_checkable
 
 import numpy as np
 import scipy.signal
 
 from fuzzywing.exceptions import DomainError
+from fuzzywing.structure.base import ModalResult, StructuralModel
 
 __all__ = [
     "ModalBasis",
@@ -186,6 +187,25 @@ def stress_history(stress: StressRecovery, q: np.ndarray) -> np.ndarray:
 # -- modal data of a structural model ---------------------------------------------------------
 
 
+@runtime_checkable
+class ComponentStress(Protocol):
+    """A structural model whose stress is a nonlinear function of linear stress components.
+
+    The finite-element wing: its stresses at the recovery points are linear in the
+    displacements (``stress_components``, (B, C, k)) and the stress magnitude a function of
+    those (``stress_of_components``, (B, k)), so a modal basis forms the components per mode
+    once (:attr:`ModalBasis.stress_components`).
+    """
+
+    def stress_components(self, u: np.ndarray) -> np.ndarray:
+        """Linear stress components (B, C, k) [Pa] of displacements ``u`` (B, n_dof, k)."""
+        ...
+
+    def stress_of_components(self, c: np.ndarray) -> np.ndarray:
+        """Stress magnitude (B, k) [Pa] of components ``c`` (B, C, k)."""
+        ...
+
+
 @dataclass(frozen=True)
 class ModalBasis:
     """The modal data the load cases need, taken from a structural model (batch axis first).
@@ -204,7 +224,7 @@ class ModalBasis:
 
     """
 
-    model: Any
+    model: StructuralModel
     omega: np.ndarray
     shapes: np.ndarray
     coupling: np.ndarray
@@ -222,8 +242,7 @@ class ModalBasis:
         at its C recovery points), or ``None`` for a model without them. Formed once per
         basis: the components of a modal history are then the small product with ``q``.
         """
-        if not (hasattr(self.model, "stress_components")
-                and hasattr(self.model, "stress_of_components")):
+        if not isinstance(self.model, ComponentStress):
             return None
         return np.asarray(self.model.stress_components(self.shapes), dtype=float)
 
@@ -238,7 +257,8 @@ class ModalBasis:
             return np.asarray(self.model.stress(np.einsum("bdn,bnk->bdk", self.shapes, q)))
         # einsum, not matmul: BLAS would start its threads for these (C, n) x (n, k) products
         # and a busy machine makes them cost more than the work
-        return np.asarray(self.model.stress_of_components(np.einsum("bcn,bnk->bck", comp, q)))
+        model = cast(ComponentStress, self.model)  # it has components, so it is one
+        return np.asarray(model.stress_of_components(np.einsum("bcn,bnk->bck", comp, q)))
 
     def displacement(self, r: np.ndarray, q: np.ndarray) -> np.ndarray:
         """``r @ Phi q`` for a selector ``r`` (B, n_dof): (B, k) [m]."""
@@ -268,7 +288,7 @@ class ModalBasis:
         return coef[:, None, :]
 
 
-def modal_basis(model: Any, n: int, modes: Any = None) -> ModalBasis:
+def modal_basis(model: StructuralModel, n: int, modes: ModalResult | None = None) -> ModalBasis:
     """Return the first ``n`` modes of ``model`` as a :class:`ModalBasis`.
 
     Parameters
@@ -292,7 +312,8 @@ def modal_basis(model: Any, n: int, modes: Any = None) -> ModalBasis:
                       tip=tip)
 
 
-def half_airplane_mass(model: Any, params: Any, options: Any) -> np.ndarray:
+def half_airplane_mass(model: StructuralModel, params: Mapping[str, Any],
+                       options: Mapping[str, Any]) -> np.ndarray:
     """Mass of half the airplane [kg] (B,): half the gross weight over g.
 
     The gross weight is the trim's (:func:`fuzzywing.analysis.trim.gross_weight`): the

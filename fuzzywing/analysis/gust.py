@@ -69,6 +69,7 @@ from fuzzywing.analysis._dynamics import (
 )
 from fuzzywing.analysis.registry import AnalysisContext, register_analysis
 from fuzzywing.exceptions import DomainError
+from fuzzywing.structure.base import StructuralModel
 
 __all__ = [
     "KUSSNER",
@@ -956,7 +957,8 @@ class GustCase:
     chord: np.ndarray
 
 
-def gust_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str, Any],
+def gust_of_model(model: StructuralModel, params: Mapping[str, Any],
+                  options: Mapping[str, Any],
                   modes: Any = None, n_out: int | None = None,
                   keep_stress: bool = True) -> GustCase:
     """Run both gust approaches of ``[gust]`` on a structural model (B samples).

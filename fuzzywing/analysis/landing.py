@@ -59,6 +59,7 @@ from fuzzywing.analysis._dynamics import (
 from fuzzywing.analysis._dynamics import max_stress as _max_stress
 from fuzzywing.analysis.registry import AnalysisContext, register_analysis
 from fuzzywing.exceptions import DomainError
+from fuzzywing.structure.base import StructuralModel
 from fuzzywing.units import G0
 
 __all__ = [
@@ -791,7 +792,8 @@ class LandingCase:
     sprung_mass: np.ndarray
 
 
-def landing_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str, Any],
+def landing_of_model(model: StructuralModel, params: Mapping[str, Any],
+                     options: Mapping[str, Any],
                      modes: Any = None, n_out: int = 601, batched: bool | None = None,
                      keep_stress: bool = True, rtol: float = _RTOL) -> LandingCase:
     """Run the landing case of ``[landing]`` on a structural model (B samples).

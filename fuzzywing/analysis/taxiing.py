@@ -61,6 +61,7 @@ from fuzzywing.analysis._taxi_batched import batched_locked_taxi
 from fuzzywing.analysis.registry import AnalysisContext, register_analysis
 from fuzzywing.analysis.runway import runway_from_problem
 from fuzzywing.exceptions import DomainError
+from fuzzywing.structure.base import StructuralModel
 from fuzzywing.units import G0
 
 __all__ = [
@@ -681,7 +682,8 @@ class TaxiCase:
     profile: Any
 
 
-def taxi_of_model(model: Any, params: Mapping[str, Any], options: Mapping[str, Any],
+def taxi_of_model(model: StructuralModel, params: Mapping[str, Any],
+                  options: Mapping[str, Any],
                   modes: Any = None, method: str = "auto", keep_stress: bool = True) -> TaxiCase:
     """Run the taxi case of ``[taxi]`` on a structural model (B samples).
 
