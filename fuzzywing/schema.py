@@ -130,7 +130,6 @@ COMMON_SCHEMA: dict[str, dict[str, QuantitySpec]] = {
     },
     "taxi": {
         "speed": _q(VELOCITY, "2 ft/s"),
-        "modes": _q(DIMENSIONLESS, "5"),
         "main_gear_weight": _q(FORCE, "719.36 lbf"),
         "nose_gear_weight": _q(FORCE, "359.68 lbf"),
         "airplane_weight": _q(FORCE, "386464 lbf", required=False),
@@ -188,6 +187,8 @@ COMMON_OPTIONS: dict[str, OptionSpec] = {
                                     "reading of Table 1's additional masses"),
     "load_factor_includes_1g": OptionSpec(bool, True,
                                           description="n = 1 + pull-up (else n = pull-up)"),
+    "taxi_modes": OptionSpec(int, 5, description="wing modes of the taxiing analysis "
+                                                 "(Tables 1 and 3: N = 5)"),
     "landing_modes": OptionSpec(int, 1, description="wing modes of the landing analysis "
                                                     "(besides the rigid body)"),
     "gust_modes": OptionSpec(int, 1, description="wing modes of the gust analysis "

@@ -692,7 +692,7 @@ def taxi_of_model(model: StructuralModel, params: Mapping[str, Any],
     masses; the pitch inertia is half of ``taxi.pitch_inertia`` when stated (Table 3's ``M_4``),
     else the airplane only heaves. The main gear is on the wing at ``landing.gear_station``; the
     nose gear enters with half its mass, stiffness, static force and friction. The wing keeps
-    ``taxi.modes`` modes (Table 1: 5) with damping ratio ``taxi.damping``.
+    ``options["taxi_modes"]`` modes (Table 1: 5) with damping ratio ``taxi.damping``.
 
     Parameters
     ----------
@@ -719,11 +719,10 @@ def taxi_of_model(model: StructuralModel, params: Mapping[str, Any],
     def get(key: str, **kw: bool) -> np.ndarray:
         return batch_param(key, params[key], b, **kw)
 
-    n_modes = get("taxi.modes", positive=True)
-    n = int(round(float(n_modes[0])))
-    if np.any(np.abs(n_modes - n) > 1e-9):
-        raise DomainError("taxi.modes must be one whole number for the batch",
-                          quantity="taxi.modes")
+    n = options["taxi_modes"]
+    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        raise DomainError(f"taxi_modes must be a whole number >= 1, found {n!r}",
+                          quantity="taxi_modes")
     basis = modal_basis(model, n, modes)
     m1 = get("taxi.main_gear_weight", positive=True) / G0
     m2 = 0.5 * get("taxi.nose_gear_weight", positive=True) / G0
@@ -761,7 +760,7 @@ def taxi_of_model(model: StructuralModel, params: Mapping[str, Any],
                                          "taxi_locked": "dimensionless"})
 def taxi_analysis(ctx: AnalysisContext) -> dict[str, np.ndarray]:
     """Taxiing over the runway of ``[options].runway_profile``: maximum wing stress."""
-    n = int(round(float(np.asarray(ctx.params["taxi.modes"]).reshape(-1)[0])))
+    n = int(ctx.options["taxi_modes"])
     case = taxi_of_model(ctx.model, ctx.params, ctx.options, modes=ctx.modes(n),
                          keep_stress="taxiing" in ctx.keep)
     ctx.store["taxiing"] = case
