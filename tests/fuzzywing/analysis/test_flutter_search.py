@@ -268,3 +268,19 @@ def test_flutter_modes_out_of_range_is_an_input_error(n):
     problem = fw.load_problem("example1")
     with pytest.raises(DomainError, match="flutter_modes"):
         fw.analyze(problem, analyses=("flutter",), options={"flutter_modes": n})
+
+
+@pytest.mark.parametrize("name", ["example1", "example2"])
+def test_a_designs_flutter_does_not_depend_on_its_batch(name):
+    # one design alone and inside batches of 2, 8 and (Example 1) 1000 random designs: the same
+    # flutter Mach number to 1e-12 (the search's steps per sample do not see the others)
+    problem = fw.load_problem(name)
+    d = problem.design
+    rng = np.random.default_rng(5)
+    sizes = (2, 8, 1000) if name == "example1" else (2, 8)
+    others = d.lower + (d.upper - d.lower) * rng.uniform(size=(max(sizes) - 1, len(d)))
+    alone = fw.analyze(problem, d.x0, analyses=("flutter",))["flutter_mach"][0]
+    for b in sizes:
+        batch = np.vstack([others[:b // 2], d.x0, others[b // 2:b - 1]])
+        r = fw.analyze(problem, batch, analyses=("flutter",))
+        assert r["flutter_mach"][b // 2] == pytest.approx(alone, rel=1e-12, abs=0)
