@@ -31,6 +31,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from fuzzywing.analysis.flutter import (
+    FOUND,
+    UNSTABLE_AT_START,
     FlutterResult,
     find_flutter,
     flutter_search_options,
@@ -118,7 +120,12 @@ class FlutterSummary:
     @property
     def found(self) -> bool:
         """Whether the search found a loss of stability inside its range (after its start)."""
-        return _crossing(self.flutter, self.search_range[0])
+        return int(self.flutter.status[0]) == FOUND
+
+    @property
+    def unstable_at_start(self) -> bool:
+        """Whether the search found the system unstable at the start of its range."""
+        return int(self.flutter.status[0]) == UNSTABLE_AT_START
 
     @property
     def flutter_mach(self) -> float:
@@ -276,7 +283,7 @@ def flutter_summary(problem: Problem, x: Any = None, params: Mapping[str, Any] |
     search = flutter_search_options(ctx.options)
     result = find_flutter(system, **search)
     lo, hi = float(search["mach_min"]), float(search["mach_max"])
-    found = _crossing(result, lo)
+    found = int(result.status[0]) == FOUND
     mach_f = float(result.mach[0]) if found else math.nan
     grid = _default_grid(lo, hi, mach_f) if mach is None else _given_grid(mach, mach_f)
 
@@ -290,16 +297,6 @@ def flutter_summary(problem: Problem, x: Any = None, params: Mapping[str, Any] |
         k = int(np.argmin(np.abs(grid - mach_f)))
         critical = _critical_branch(lam[k], float(result.frequency[0]), omega)
     return FlutterSummary(grid, lam, g, freq, omega, result, critical, (lo, hi))
-
-
-def _crossing(result: FlutterResult, mach_min: float) -> bool:
-    """Whether ``result`` holds a stability crossing above the start ``mach_min`` of the range.
-
-    A system unstable already at the start has no flutter point to report, whether the search
-    flags it as found at ``mach_min`` or as not found.
-    """
-    m = float(result.mach[0])
-    return bool(result.found[0]) and math.isfinite(m) and not m <= mach_min
 
 
 def _default_grid(lo: float, limit: float, mach_f: float) -> np.ndarray:
@@ -429,18 +426,13 @@ def _verdict(summary: FlutterSummary) -> str:
                 f"{wf / _TWO_PI:.6g} Hz ({wf:.6g} rad/s); critical mode "
                 f"{summary.critical_mode + 1}; coalescing modes {pair}")
     # never a flutter Mach number at an end of the range: the search saw no crossing there
-    if _unstable_at_start(summary):
+    if summary.unstable_at_start:
         j = int(np.argmax(summary.eigenvalues[0].real))
         return (f"NO FLUTTER CROSSING FOUND: the system is already unstable at the start of "
                 f"the search, Mach {lo:g} (mode {j + 1}, g = {_fmt_g(summary.damping[0, j])}); "
                 f"search range Mach {lo:g} to {hi:g}")
     return (f"NO FLUTTER FOUND: every mode stays stable over the search range Mach {lo:g} "
             f"to {hi:g}")
-
-
-def _unstable_at_start(summary: FlutterSummary) -> bool:
-    """Whether a branch of the sweep is unstable at its first Mach number (from the table)."""
-    return bool(np.any(summary.eigenvalues[0].real >= 0))
 
 
 # -- the pictures ------------------------------------------------------------------------------
@@ -540,7 +532,7 @@ def _draw(fig: Figure, summary: FlutterSummary, quantity: str, prefix: str) -> N
     else:
         lo, hi = summary.search_range
         note = f"already unstable at Mach {lo:g}, the start of the search (range {lo:g} to " \
-            f"{hi:g})" if _unstable_at_start(summary) else \
+            f"{hi:g})" if summary.unstable_at_start else \
             f"no flutter found for Mach {lo:g} to {hi:g}"
         ax.text(0.02, 0.04, note, transform=ax.transAxes, fontsize="small")
     ax.legend(loc="best", fontsize="small")

@@ -184,3 +184,11 @@ def test_unstable_at_start_is_not_a_flutter_point(problem):
     assert last.startswith("NO FLUTTER CROSSING FOUND: the system is already unstable at the "
                            "start of the search, Mach 12 (mode 2")
     assert "M_F" not in last
+
+
+def test_unstable_at_start_plots_say_so(problem, tmp_path):
+    s = flutter_summary(problem, options={"flutter_mach_min": 12.0})
+    assert s.unstable_at_start and not s.found
+    paths = plot_vg(s, tmp_path)
+    assert [p.name for p in paths] == ["vg.png", "vf.png"]
+    assert all(p.stat().st_size > 10_000 for p in paths)
