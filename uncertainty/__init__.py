@@ -41,6 +41,7 @@ from .montecarlo import (
     MonteCarloResult,
     ProbabilityEstimate,
     clopper_pearson_interval,
+    draw_samples,
     draw_uniforms,
     wilson_interval,
 )
@@ -85,6 +86,7 @@ __all__ = [
     "as_interval",
     "available_methods",
     "clopper_pearson_interval",
+    "draw_samples",
     "draw_uniforms",
     "get_method",
     "propagate",

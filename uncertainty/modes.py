@@ -28,7 +28,7 @@ from .exceptions import FuzzyNumberError, InputError, UnknownNameError
 from .fuzzy import FuzzyNumber, PiecewiseLinearFuzzy, check_alpha
 from .interval import Interval
 from .model import Evaluator, Model, check_outputs
-from .montecarlo import MonteCarloResult, is_distribution, run_montecarlo
+from .montecarlo import MonteCarloResult, draw_samples, is_distribution, run_montecarlo
 from .propagation import BoundKind, Box, IntervalResult, get_method
 
 __all__ = [
@@ -136,6 +136,15 @@ class MonteCarlo:
     executor: Any = field(default=None, compare=False)
     chunk_size: int | None = None
     progress: bool | None = None
+
+    def draw(self, inputs: Mapping[str, Any]) -> dict[str, NDArray[np.float64]]:
+        """The input samples (n,) by name that :meth:`run` evaluates, without evaluating.
+
+        For a caller that evaluates the same samples itself, at several points at once
+        (:func:`uncertainty.montecarlo.draw_samples`).
+        """
+        return draw_samples(inputs, n=self.n, sampler=self.sampler, seed=self.seed,
+                            correlation=self.correlation)
 
     def run(self, model: Model, inputs: Mapping[str, Any]) -> MonteCarloResult:
         """Sample, evaluate, and return the samples with their statistics."""

@@ -51,6 +51,7 @@ __all__ = [
     "ProbabilityEstimate",
     "clopper_pearson_interval",
     "correlation_factor",
+    "draw_samples",
     "draw_uniforms",
     "is_distribution",
     "run_montecarlo",
@@ -169,24 +170,13 @@ def to_inputs(
     return X
 
 
-def run_montecarlo(
-    model: Model,
-    inputs: Mapping[str, Any],
-    *,
-    n: int,
-    sampler: str = "random",
-    seed: Any = None,
-    correlation: Any = None,
-    executor: Any = None,
-    chunk_size: int | None = None,
-    progress: bool | None = None,
-) -> MonteCarloResult:
-    """Run a Monte Carlo propagation (see :class:`uncertainty.modes.MonteCarlo`)."""
+def _split_inputs(inputs: Mapping[str, Any], n: Any, sampler: str
+                  ) -> tuple[int, list[str], list[Any], dict[str, float]]:
+    """Check the settings; the distribution inputs (names, dists) and the constant ones."""
     if sampler not in SAMPLERS:
         raise UnknownNameError("sampler", sampler, SAMPLERS)
     if int(n) != n or n < 2:
         raise InputError(f"Monte Carlo needs an integer n >= 2, got {n!r}")
-    n = int(n)
     names, dists, constants = [], [], {}
     for key, v in inputs.items():
         if is_distribution(v):
@@ -200,12 +190,52 @@ def run_montecarlo(
                 f"float, got {type(v).__name__} (fuzzy numbers and intervals belong to "
                 f"FuzzyAlphaCut)"
             )
-    chol = correlation_factor(correlation, names)
+    return int(n), names, dists, constants
+
+
+def draw_samples(
+    inputs: Mapping[str, Any],
+    *,
+    n: int,
+    sampler: str = "random",
+    seed: Any = None,
+    correlation: Any = None,
+) -> dict[str, NDArray[np.float64]]:
+    """The input samples ``(n,)`` by name that a Monte Carlo run with these settings evaluates.
+
+    The same draw as :func:`run_montecarlo` (and :meth:`uncertainty.MonteCarlo.run`), for a
+    caller that evaluates the samples itself: at several designs at once, say, with the same
+    samples at each (common random numbers across an optimizer's iterates). Constant inputs
+    come back as arrays of their value.
+    """
+    n, names, dists, constants = _split_inputs(inputs, n, sampler)
+    X = to_inputs(draw_uniforms(n, len(names), sampler, seed), dists,
+                  correlation_factor(correlation, names))
+    out = {nm: X[:, i] for i, nm in enumerate(names)}
+    for nm, v in constants.items():
+        out[nm] = np.full(n, v)
+    return out
+
+
+def run_montecarlo(
+    model: Model,
+    inputs: Mapping[str, Any],
+    *,
+    n: int,
+    sampler: str = "random",
+    seed: Any = None,
+    correlation: Any = None,
+    executor: Any = None,
+    chunk_size: int | None = None,
+    progress: bool | None = None,
+) -> MonteCarloResult:
+    """Run a Monte Carlo propagation (see :class:`uncertainty.modes.MonteCarlo`)."""
+    n, names, _, constants = _split_inputs(inputs, n, sampler)
     # Samples are drawn and mapped to the inputs here, in the calling process (vectorized and
     # cheap); only the model runs in the chunks. Shipping frozen distributions to workers would
     # cost more than drawing them: unpickling one rebuilds its scipy generator.
-    U = draw_uniforms(n, len(names), sampler, seed)
-    X = to_inputs(U, dists, chol)
+    in_dict = draw_samples(inputs, n=n, sampler=sampler, seed=seed, correlation=correlation)
+    X = np.stack([in_dict[nm] for nm in names], axis=1) if names else np.zeros((n, 0))
     size = default_chunk_size(n, executor, chunk_size)
     slices = chunk_slices(n, n if size is None else size)
     parts = run_tasks(
@@ -213,9 +243,6 @@ def run_montecarlo(
         progress=progress, desc="Monte Carlo",
     )
     outputs = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
-    in_dict = {nm: X[:, i] for i, nm in enumerate(names)}
-    for nm, v in constants.items():
-        in_dict[nm] = np.full(n, v)
     return MonteCarloResult(in_dict, outputs, sampler=sampler, seed=seed)
 
 

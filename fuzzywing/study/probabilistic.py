@@ -1,10 +1,11 @@
 """The probabilistic study: maximize a flutter-Mach statistic under chance constraints.
 
 The uncertain parameters are random with the distributions of the problem file; each design
-variable is uniform over its tolerance about the design. Inside the optimizer one fixed set of
-``n_samples`` uniforms (common random numbers) is mapped through the inverse distribution
-functions, so the estimates are smooth functions of the design. The study maximizes the mean
-(or mean - k std) of the flutter Mach number subject to ``P(g_i <= 0) >= R`` for every
+variable is uniform over its tolerance about the design. Inside the optimizer one fixed
+Monte Carlo draw of ``n_samples`` (:meth:`uncertainty.MonteCarlo.draw`: common random
+numbers) is evaluated at every design, so the estimates are smooth functions of the design.
+The study maximizes the mean (or mean - k std) of the flutter Mach number subject to
+``P(g_i <= 0) >= R`` for every
 constraint, entered as ``mean(g_i) + z_R std(g_i) <= 0`` (``chance="normal"``, the usual
 second-moment surrogate; exact for a normal ``g_i``) or as the sample ``R``-quantile of
 ``g_i`` (``chance="empirical"``). The optimum is re-checked with an independent random sample of
@@ -27,25 +28,33 @@ from fuzzywing.study.nlp import BatchedNLP
 from fuzzywing.study.options import StudyOptions
 from fuzzywing.study.parallel import Workers, kernel_outputs, study_workers
 from fuzzywing.study.result import StudyResult
-from uncertainty import draw_uniforms, wilson_interval
+from uncertainty import MonteCarlo, wilson_interval
 
 __all__ = ["optimize_probabilistic"]
 
 
 class _Samples:
-    """Common random numbers: fixed uniforms mapped to parameters and design offsets."""
+    """Common random numbers: one Monte Carlo draw of the design offsets and the parameters.
+
+    The inputs are distributions: each design variable's offset uniform over its tolerance,
+    each uncertain parameter as its ``[uncertainty]`` entry says. ``MonteCarlo.draw`` gives
+    the samples that a Monte Carlo run with these settings would evaluate; the study then
+    evaluates the same samples at every design the optimizer asks for.
+    """
 
     def __init__(self, problem: Problem, keys: tuple[str, ...], n: int, sampler: str,
                  seed: Any) -> None:
-        d_x = len(problem.design)
-        u = draw_uniforms(n, d_x + len(keys), sampler=sampler, seed=seed)
-        # design variables: uniform over +- tolerance about the design
-        self.offsets = (2.0 * u[:, :d_x] - 1.0) * problem.design.tolerance
-        self.params = {}
-        for j, key in enumerate(keys):
+        offsets = {f"design.{v.name}": stats.uniform(loc=-t, scale=2.0 * t)
+                   for v, t in zip(problem.design.variables, problem.design.tolerance,
+                                   strict=True)}
+        params = {}
+        for key in keys:
             dist = problem.params[key].distribution
             assert dist is not None
-            self.params[key] = dist.frozen().ppf(u[:, d_x + j])
+            params[key] = dist.frozen()
+        drawn = MonteCarlo(n=n, sampler=sampler, seed=seed).draw({**offsets, **params})
+        self.offsets = np.stack([drawn[k] for k in offsets], axis=1)
+        self.params = {k: drawn[k] for k in params}
         self.n = n
 
     def evaluate(self, problem: Problem, X: np.ndarray, names: list[str],

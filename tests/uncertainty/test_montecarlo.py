@@ -172,3 +172,20 @@ def test_binomial_interval_coverage_exact():
         cov_w.append(sum(w for w, (lo, hi) in zip(pmf, wi, strict=True) if lo <= p <= hi))
         assert cov_cp >= 0.95 - 1e-12
     assert 0.93 < np.mean(cov_w) < 0.97
+
+
+def test_draw_samples_are_the_inputs_a_run_evaluates():
+    # MonteCarlo.draw gives the samples that MonteCarlo.run evaluates (same sampler, seed and
+    # correlation), so a caller can evaluate them itself at several points
+    from scipy import stats
+
+    inputs = {"a": stats.norm(1.0, 0.1), "b": stats.uniform(-2.0, 4.0), "c": 3.0}
+    for sampler in ("random", "lhs", "sobol"):
+        mc = MonteCarlo(n=64, sampler=sampler, seed=7, correlation={("a", "b"): 0.5})
+        run = mc.run(lambda x: {"y": x["a"] + x["b"] * x["c"]}, inputs)
+        drawn = mc.draw(inputs)
+        assert set(drawn) == {"a", "b", "c"}
+        for k in drawn:
+            np.testing.assert_array_equal(drawn[k], run.inputs[k])
+        np.testing.assert_array_equal(run.outputs["y"], drawn["a"] + drawn["b"] * drawn["c"])
+        assert np.all((drawn["b"] > -2.0) & (drawn["b"] < 2.0)) and np.all(drawn["c"] == 3.0)

@@ -35,3 +35,39 @@ def test_common_random_numbers_make_it_repeatable(example1):
     b = optimize_probabilistic(example1, opts)
     assert a.objective == b.objective
     assert (a.x == b.x).all()
+
+
+def test_the_samples_reach_the_kernel_through_the_monte_carlo_mode(example1, monkeypatch):
+    # a spy on uncertainty's MonteCarlo.draw and on the kernel calls: every parameter sample
+    # the study evaluates is one that the Monte Carlo mode drew (the inner sample at every
+    # design, then the independent re-check)
+    import numpy as np
+
+    import fuzzywing.study.probabilistic as prob
+    from uncertainty import MonteCarlo
+
+    draws, calls = [], []
+    draw, kernel = MonteCarlo.draw, prob.kernel_outputs
+
+    def spy_draw(self, inputs):
+        out = draw(self, inputs)
+        draws.append(out)
+        return out
+
+    def spy_kernel(problem, xs, params, workers=None):
+        calls.append(params)
+        return kernel(problem, xs, params, workers=workers)
+
+    monkeypatch.setattr(MonteCarlo, "draw", spy_draw)
+    monkeypatch.setattr(prob, "kernel_outputs", spy_kernel)
+    opts = StudyOptions(n_samples=16, recheck_samples=40, maxiter=2)
+    optimize_probabilistic(example1, opts)
+    assert [len(next(iter(d.values()))) for d in draws] == [16, 40]
+    assert calls
+    def tiles(v, drawn):  # v is the drawn sample repeated for each design of the call
+        n = drawn.size
+        return v.size % n == 0 and np.array_equal(v.reshape(-1, n),
+                                                  np.broadcast_to(drawn, (v.size // n, n)))
+
+    for params in calls:
+        assert params and any(all(tiles(v, d[key]) for key, v in params.items()) for d in draws)
