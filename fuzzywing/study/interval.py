@@ -26,19 +26,36 @@ from fuzzywing.study.nlp import BatchedNLP
 from fuzzywing.study.options import StudyOptions
 from fuzzywing.study.parallel import Workers, study_workers
 from fuzzywing.study.result import StudyResult
-from uncertainty import Interval, propagate_interval
+from uncertainty import FuzzyAlphaCut, FuzzyNumber, Interval, TrapezoidalFuzzy
 
-__all__ = ["interval_responses", "optimize_interval"]
+__all__ = ["fuzzy_inputs", "interval_responses", "optimize_interval"]
+
+
+def fuzzy_inputs(problem: Problem, x: np.ndarray, keys: tuple[str, ...]
+                 ) -> dict[str, FuzzyNumber]:
+    """The study's uncertain inputs as :mod:`uncertainty` fuzzy numbers [SI].
+
+    Each design variable a triangle ``x -+ tolerance`` about the design (:func:`design_fuzzy`),
+    each uncertain parameter ``keys`` its ``[uncertainty]`` fuzzy number; all as the
+    trapezoids ``(lower, core_lower, core_upper, upper)`` of the problem file (a triangle has
+    a one-point core, an interval a core equal to its support).
+    """
+    specs = {**design_fuzzy(problem, x), **{k: problem.params[k].fuzzy for k in keys}}
+    out: dict[str, FuzzyNumber] = {}
+    for name, fz in specs.items():
+        assert fz is not None
+        out[name] = TrapezoidalFuzzy(fz.lower, fz.core_lower, fz.core_upper, fz.upper)
+    return out
 
 
 def _box(problem: Problem, x: np.ndarray, alpha: float, keys: tuple[str, ...]
          ) -> dict[str, Interval | float]:
+    """The alpha-cut box of :func:`fuzzy_inputs` (a crisp cut as a float)."""
     inputs: dict[str, Interval | float] = {}
-    cuts = {**design_fuzzy(problem, x), **{k: problem.params[k].fuzzy for k in keys}}
-    for name, fz in cuts.items():
-        assert fz is not None
-        lo, hi = fz.cut(alpha)
-        inputs[name] = Interval(lo, hi) if hi > lo else float(lo)
+    for name, fz in fuzzy_inputs(problem, x, keys).items():
+        cut = fz.cut(alpha)
+        lo, hi = float(cut.lo.item()), float(cut.hi.item())
+        inputs[name] = cut if hi > lo else lo
     return inputs
 
 
@@ -59,7 +76,9 @@ def interval_responses(problem: Problem, x: np.ndarray, opts: StudyOptions,
         out = model({k: np.array([v]) for k, v in inputs.items()})
         return {k: (float(v[0]), float(v[0])) for k, v in out.items()}, 1, None
     extra = {} if final else dict(opts.propagation_options)
-    res = propagate_interval(model, inputs, method=opts.propagation, progress=False, **extra)
+    mode = FuzzyAlphaCut(levels=[opts.alpha], method=opts.propagation, options=extra,
+                         progress=False)
+    res = mode.run(model, fuzzy_inputs(problem, x, keys)).results[0]
     bounds = {k: (float(np.min(iv.lo)), float(np.max(iv.hi))) for k, iv in res.bounds.items()}
     return bounds, int(res.nfev), res
 

@@ -79,3 +79,27 @@ def test_propagation_options_apply_to_the_boxes_on_the_way_only(example1):
     assert lean.nfev < checked.nfev
     final = interval_responses(example1, lean.x, base)[0]
     assert lean.responses["flutter_mach"] == final["flutter_mach"]
+
+
+def test_the_boxes_reach_the_kernel_through_the_fuzzy_alpha_cut_mode(example1, monkeypatch):
+    # a spy on uncertainty's FuzzyAlphaCut.run: every box the interval study propagates is the
+    # alpha-cut of the study's fuzzy numbers, taken by the mode at the study's alpha level
+    from uncertainty import FuzzyAlphaCut, TrapezoidalFuzzy
+
+    runs = []
+    run = FuzzyAlphaCut.run
+
+    def spy(self, model, inputs):
+        runs.append((tuple(self.levels), self.method, dict(inputs)))
+        return run(self, model, inputs)
+
+    monkeypatch.setattr(FuzzyAlphaCut, "run", spy)
+    opts = StudyOptions(alpha=0.25, uncertain="none", recheck_samples=10, maxiter=2)
+    res = optimize_interval(example1, opts)
+    assert runs and all(levels == (0.25,) and method == "vertex" for levels, method, _ in runs)
+    for _, _, inputs in runs:
+        assert set(inputs) == {"design.T", "design.C"}
+        assert all(isinstance(v, TrapezoidalFuzzy) for v in inputs.values())
+    # the last box is the optimum's: its cut is the reported design interval
+    cut = runs[-1][2]["design.T"].cut(0.25)
+    assert (float(cut.lo.item()), float(cut.hi.item())) == pytest.approx(tuple(res.x_bounds[:, 0]))
