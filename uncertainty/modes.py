@@ -93,11 +93,15 @@ class Deterministic:
 
     nominal: str = "mean"
 
-    def run(self, model: Model, inputs: Mapping[str, Any]) -> DeterministicResult:
-        """Evaluate the model once at the nominal inputs."""
+    def values(self, inputs: Mapping[str, Any]) -> dict[str, float]:
+        """The nominal value of every input, the point :meth:`run` evaluates."""
         if self.nominal not in ("mean", "median"):
             raise InputError(f"nominal must be 'mean' or 'median', got {self.nominal!r}")
-        x = {str(n): nominal_value(str(n), v, self.nominal) for n, v in inputs.items()}
+        return {str(n): nominal_value(str(n), v, self.nominal) for n, v in inputs.items()}
+
+    def run(self, model: Model, inputs: Mapping[str, Any]) -> DeterministicResult:
+        """Evaluate the model once at the nominal inputs."""
+        x = self.values(inputs)
         out = check_outputs(model({n: np.array([v]) for n, v in x.items()}), 1)
         return DeterministicResult({n: v[0] for n, v in out.items()}, x)
 

@@ -16,11 +16,12 @@ import numpy as np
 from fuzzywing.kernel import analyze
 from fuzzywing.problem import Problem
 from fuzzywing.study._driver import run_optimizer
-from fuzzywing.study.model import response_outputs
+from fuzzywing.study.model import fuzzy_number, response_outputs, uncertain_parameters
 from fuzzywing.study.nlp import BatchedNLP
 from fuzzywing.study.options import StudyOptions
 from fuzzywing.study.parallel import Workers, kernel_outputs
 from fuzzywing.study.result import StudyResult
+from uncertainty import Deterministic
 
 __all__ = ["constraint_names", "is_feasible", "optimize_deterministic"]
 
@@ -64,6 +65,10 @@ def optimize_deterministic(problem: Problem, options: StudyOptions | None = None
     """
     opts = options or StudyOptions()
     t0 = time.perf_counter()
+    if params is None:  # the uncertain parameters at their nominal values (the mode's point)
+        params = Deterministic().values(
+            {k: fuzzy_number(problem.params[k].fuzzy)  # type: ignore[arg-type]
+             for k in uncertain_parameters(problem, opts.uncertain)})
     scale = problem.design.x0
     start = scale if x0 is None else np.asarray(x0, float)
     first = analyze(problem, x=start, params=params)  # constraint names and objective scale

@@ -21,12 +21,17 @@ from fuzzywing.exceptions import FuzzyWingError
 from fuzzywing.problem import Problem
 from fuzzywing.study._driver import run_optimizer
 from fuzzywing.study.deterministic import FEAS_TOL, constraint_names, is_feasible
-from fuzzywing.study.model import KernelModel, design_fuzzy, uncertain_parameters
+from fuzzywing.study.model import (
+    KernelModel,
+    design_fuzzy,
+    fuzzy_number,
+    uncertain_parameters,
+)
 from fuzzywing.study.nlp import BatchedNLP
 from fuzzywing.study.options import StudyOptions
 from fuzzywing.study.parallel import Workers, study_workers
 from fuzzywing.study.result import StudyResult
-from uncertainty import FuzzyAlphaCut, FuzzyNumber, Interval, TrapezoidalFuzzy
+from uncertainty import FuzzyAlphaCut, FuzzyNumber, Interval
 
 __all__ = ["fuzzy_inputs", "interval_responses", "optimize_interval"]
 
@@ -44,7 +49,7 @@ def fuzzy_inputs(problem: Problem, x: np.ndarray, keys: tuple[str, ...]
     out: dict[str, FuzzyNumber] = {}
     for name, fz in specs.items():
         assert fz is not None
-        out[name] = TrapezoidalFuzzy(fz.lower, fz.core_lower, fz.core_upper, fz.upper)
+        out[name] = fuzzy_number(fz)
     return out
 
 

@@ -17,6 +17,7 @@ import numpy as np
 from fuzzywing.exceptions import FuzzyWingError
 from fuzzywing.kernel import Response
 from fuzzywing.problem import FuzzySpec, Problem
+from uncertainty import TrapezoidalFuzzy
 
 __all__ = ["DESIGN_PREFIX", "KernelModel", "response_outputs", "uncertain_parameters"]
 
@@ -106,6 +107,15 @@ def uncertain_parameters(problem: Problem, which: str | Sequence[str]) -> tuple[
         raise FuzzyWingError(f"uncertain parameter {unknown[0]!r} is not a parameter of "
                              f"{problem.name}")
     return tuple(which)
+
+
+def fuzzy_number(spec: FuzzySpec) -> TrapezoidalFuzzy:
+    """A problem file's fuzzy number as an :mod:`uncertainty` fuzzy number [SI].
+
+    The trapezoid ``(lower, core_lower, core_upper, upper)``: a triangle has a one-point core
+    (its nominal value), an interval a core equal to its support.
+    """
+    return TrapezoidalFuzzy(spec.lower, spec.core_lower, spec.core_upper, spec.upper)
 
 
 def design_fuzzy(problem: Problem, x: np.ndarray) -> dict[str, FuzzySpec]:

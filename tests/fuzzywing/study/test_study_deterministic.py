@@ -75,3 +75,31 @@ def test_divergent_wing_is_not_reported_feasible(tmp_path):
                                      StudyOptions(method="slsqp", maxiter=5))
     assert any(np.isnan(v) for v in res.constraints.values())
     assert not res.feasible
+
+
+def test_the_nominal_parameters_come_from_the_deterministic_mode(example1, monkeypatch):
+    # a spy on uncertainty's Deterministic.values: the deterministic study evaluates the kernel
+    # at the nominal point of the study's uncertain parameters, as the mode gives it
+    import fuzzywing.study.deterministic as det
+    from uncertainty import Deterministic
+
+    seen, calls = [], []
+    values, kernel = Deterministic.values, det.kernel_outputs
+
+    def spy_values(self, inputs):
+        out = values(self, inputs)
+        seen.append(out)
+        return out
+
+    def spy_kernel(problem, xs, params=None, workers=None):
+        calls.append(params)
+        return kernel(problem, xs, params, workers=workers)
+
+    monkeypatch.setattr(Deterministic, "values", spy_values)
+    monkeypatch.setattr(det, "kernel_outputs", spy_kernel)
+    optimize_deterministic(example1, StudyOptions(maxiter=2))
+    assert len(seen) == 1 and set(seen[0]) == {"material.youngs_modulus", "material.shear_modulus",
+                                               "material.density", "flight.density"}
+    nominal = example1.nominal()
+    assert all(seen[0][k] == nominal[k] for k in seen[0])  # the file's nominal values, exactly
+    assert calls and all(p is seen[0] for p in calls)
