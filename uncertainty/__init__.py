@@ -23,6 +23,7 @@ from .exceptions import (
     UncertaintyError,
     UnknownNameError,
 )
+from .executors import process_pool, run_tasks
 from .fuzzy import FuzzyNumber, PiecewiseLinearFuzzy, TrapezoidalFuzzy, TriangularFuzzy
 from .interval import Interval, as_interval
 from .model import Evaluator
@@ -89,8 +90,10 @@ __all__ = [
     "draw_samples",
     "draw_uniforms",
     "get_method",
+    "process_pool",
     "propagate",
     "propagate_interval",
     "register_method",
+    "run_tasks",
     "wilson_interval",
 ]

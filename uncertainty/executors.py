@@ -10,7 +10,10 @@ the number of workers, so results do not either.
 from __future__ import annotations
 
 import concurrent.futures
-from collections.abc import Callable, Sequence
+import multiprocessing
+import os
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from typing import Any
 
 from .exceptions import InputError
@@ -21,6 +24,7 @@ __all__ = [
     "TASKS_PER_BATCH",
     "chunk_slices",
     "default_chunk_size",
+    "process_pool",
     "resolve_executor",
     "run_tasks",
     "worker_count",
@@ -164,3 +168,49 @@ def run_tasks(
             results.extend(f.result())
             bar.update(len(g))
         return results
+
+
+#: Thread counts of the numeric libraries in a worker process of :func:`process_pool`.
+SINGLE_THREAD_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1",
+                     "MKL_NUM_THREADS": "1"}
+
+
+def _ready() -> int:
+    return os.getpid()
+
+
+@contextmanager
+def process_pool(count: int) -> Iterator[concurrent.futures.ProcessPoolExecutor]:
+    """``count`` spawned worker processes with single-threaded BLAS, for the block.
+
+    For models of many small matrix products, whose threaded BLAS in several processes would
+    oversubscribe the cores. The workers are started at once, with the thread-count variables
+    of the numeric libraries set to one for them only (this process's are restored).
+
+    Raises
+    ------
+    InputError
+        If ``count`` is not a positive integer.
+
+    """
+    if int(count) != count or count < 1:
+        raise InputError(f"a process pool needs a positive integer count, got {count!r}")
+    saved = {k: os.environ.get(k) for k in SINGLE_THREAD_ENV}
+    os.environ.update(SINGLE_THREAD_ENV)
+    try:
+        pool = concurrent.futures.ProcessPoolExecutor(
+            int(count), mp_context=multiprocessing.get_context("spawn"))
+        # a pool starts its processes as tasks arrive while none is idle: several quick tasks
+        # at once start all of them now, while the variables are set
+        for f in [pool.submit(_ready) for _ in range(2 * int(count))]:
+            f.result()
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+    try:
+        yield pool
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)

@@ -17,10 +17,8 @@ enough to pay for the transfer.
 
 from __future__ import annotations
 
-import multiprocessing
-import os
 from collections.abc import Iterator, Mapping
-from concurrent.futures import Executor, ProcessPoolExecutor
+from concurrent.futures import Executor
 from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
@@ -31,16 +29,13 @@ from fuzzywing.exceptions import FuzzyWingError
 from fuzzywing.kernel import analyze
 from fuzzywing.problem import Problem
 from fuzzywing.study.model import response_outputs
+from uncertainty import process_pool, run_tasks
 
 __all__ = ["MIN_PIECE", "Workers", "kernel_outputs", "study_workers", "worker_pool"]
 
 #: Fewest samples per piece: a smaller batch runs in the calling process (the transfer and the
 #: kernel's per-call overhead would eat the gain).
 MIN_PIECE = 16
-
-#: Thread counts of the numeric libraries in a worker process.
-_SINGLE_THREAD = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
-
 
 @dataclass(frozen=True)
 class Workers:
@@ -69,16 +64,11 @@ class Workers:
             raise FuzzyWingError(f"min_piece must be >= 1, got {self.min_piece}")
 
 
-def _ready() -> int:
-    return os.getpid()
-
-
 @contextmanager
 def worker_pool(count: int, min_piece: int = MIN_PIECE) -> Iterator[Workers | None]:
     """``count`` worker processes for the duration of the block (``None`` for one).
 
-    The workers are started at once, with the thread-count variables of the numeric libraries
-    set to one for them only (the variables of this process are restored).
+    :func:`uncertainty.process_pool`: spawned processes with single-threaded BLAS.
     """
     count = int(count)
     if count < 1:
@@ -86,24 +76,8 @@ def worker_pool(count: int, min_piece: int = MIN_PIECE) -> Iterator[Workers | No
     if count == 1:
         yield None
         return
-    saved = {k: os.environ.get(k) for k in _SINGLE_THREAD}
-    os.environ.update(_SINGLE_THREAD)
-    try:
-        pool = ProcessPoolExecutor(count, mp_context=multiprocessing.get_context("spawn"))
-        # a pool starts its processes as tasks arrive while none is idle: several quick tasks
-        # at once start all of them now, while the variables are set
-        for f in [pool.submit(_ready) for _ in range(2 * count)]:
-            f.result()
-    finally:
-        for k, v in saved.items():
-            if v is None:
-                os.environ.pop(k, None)
-            else:
-                os.environ[k] = v
-    try:
+    with process_pool(count) as pool:
         yield Workers(pool, count, min_piece)
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
 
 
 @contextmanager
@@ -154,10 +128,10 @@ def kernel_outputs(problem: Problem, x: np.ndarray, params: Mapping[str, Any] | 
         return _outputs_task(problem, x, params, options)
     assert workers is not None
     bounds = np.linspace(0, b, pieces + 1).round().astype(int)
-    futures = []
+    tasks = []
     for lo, hi in zip(bounds[:-1], bounds[1:], strict=True):
         part = {k: (np.asarray(v)[lo:hi] if np.ndim(v) == 1 and np.shape(v)[0] == b else v)
                 for k, v in params.items()}
-        futures.append(workers.executor.submit(_outputs_task, problem, x[lo:hi], part, options))
-    results = [f.result() for f in futures]
+        tasks.append((problem, x[lo:hi], part, options))
+    results = run_tasks(_outputs_task, tasks, workers.executor, progress=False)
     return {k: np.concatenate([r[k] for r in results]) for k in results[0]}

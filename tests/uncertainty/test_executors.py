@@ -82,3 +82,19 @@ def test_dask_local_cluster_matches_serial():
     for key, arr in serial.items():
         np.testing.assert_array_equal(dask_runs[key], arr, err_msg=key)
         np.testing.assert_array_equal(client_runs[key], arr, err_msg=key)
+
+
+def test_process_pool_runs_spawned_single_threaded_workers():
+    import os
+
+    from uncertainty import InputError, process_pool
+
+    before = os.environ.get("OPENBLAS_NUM_THREADS")
+    with process_pool(1) as pool:
+        assert os.environ.get("OPENBLAS_NUM_THREADS") == before  # this process's are restored
+        pid = pool.submit(os.getpid).result()
+        env = pool.submit(os.getenv, "OPENBLAS_NUM_THREADS").result()
+    assert pid != os.getpid() and env == "1"
+    with pytest.raises(InputError, match="positive integer"):
+        with process_pool(0):
+            pass

@@ -1,26 +1,29 @@
 """Kernel batches split over worker processes (fuzzywing.study.parallel)."""
 
-from concurrent.futures import Future
+from concurrent.futures import Executor, Future
 
 import numpy as np
 import pytest
 
 from fuzzywing import load_problem
 from fuzzywing.exceptions import FuzzyWingError
-from fuzzywing.study import parallel
 from fuzzywing.study.parallel import MIN_PIECE, Workers, kernel_outputs, worker_pool
 
 
-class _CountingExecutor:
-    """Runs tasks at once in this process and counts them (the splitting without processes)."""
+class _CountingExecutor(Executor):
+    """Runs tasks at once in this process and counts the samples of each piece it is sent.
+
+    The splitting without processes; a submission is a group of tasks
+    ``(problem, x, params, options)`` (:func:`uncertainty.run_tasks`).
+    """
 
     def __init__(self):
         self.calls = []
 
-    def submit(self, fn, *args):
-        self.calls.append(args[1].shape[0])
+    def submit(self, fn, /, *args, **kwargs):
+        self.calls.extend(task[1].shape[0] for task in args[2])
         f = Future()
-        f.set_result(fn(*args))
+        f.set_result(fn(*args, **kwargs))
         return f
 
 
@@ -67,8 +70,7 @@ def test_worker_pool_of_processes_gives_the_serial_outputs():
     with worker_pool(2) as workers:
         assert os.environ.get("OPENBLAS_NUM_THREADS") == before
         pooled = kernel_outputs(prob, x, params, workers=workers)
-        pids = {f.result() for f in [workers.executor.submit(parallel._ready)
-                                     for _ in range(4)]}
+        pids = {f.result() for f in [workers.executor.submit(os.getpid) for _ in range(4)]}
         assert os.getpid() not in pids
     _assert_same(pooled, kernel_outputs(prob, x, params))
 
