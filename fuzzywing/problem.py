@@ -227,7 +227,7 @@ class Problem:
     @property
     def fingerprint(self) -> str:
         """SHA-256 of :attr:`text` (hex): the identity of the problem's data."""
-        return hashlib.sha256(self.text.encode("utf-8")).hexdigest()
+        return _fingerprint(self.text)
 
     def __reduce__(self) -> tuple[Any, tuple[str, str, str, dict[str, Any]]]:
         # Pickled by content: the file's text, its fingerprint and the options (which
@@ -264,10 +264,14 @@ def builtin_problems() -> dict[str, Path]:
     return {Path(str(p)).stem: Path(str(p)) for p in folder.iterdir() if str(p).endswith(".toml")}
 
 
+def _fingerprint(text: str) -> str:
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
 def _unpickle_problem(text: str, fingerprint: str, source: str,
                       options: dict[str, Any]) -> Problem:
     """Rebuild a pickled problem from its text, checked against its fingerprint."""
-    if hashlib.sha256(text.encode("utf-8")).hexdigest() != fingerprint:
+    if _fingerprint(text) != fingerprint:
         raise ProblemFileError("pickled problem: its text does not match its fingerprint",
                                path=source)
     problem = problem_from_text(text, source)

@@ -19,7 +19,8 @@ from fuzzywing.kernel import Response
 from fuzzywing.problem import FuzzySpec, Problem
 from uncertainty import TrapezoidalFuzzy
 
-__all__ = ["DESIGN_PREFIX", "KernelModel", "response_outputs", "uncertain_parameters"]
+__all__ = ["DESIGN_PREFIX", "KernelModel", "design_fuzzy", "fuzzy_number", "response_outputs",
+           "uncertain_parameters"]
 
 DESIGN_PREFIX = "design."
 

@@ -23,7 +23,7 @@ from scipy import stats
 from fuzzywing.problem import Problem
 from fuzzywing.study._driver import run_optimizer
 from fuzzywing.study.deterministic import constraint_names, is_feasible
-from fuzzywing.study.model import uncertain_parameters
+from fuzzywing.study.model import DESIGN_PREFIX, uncertain_parameters
 from fuzzywing.study.nlp import BatchedNLP
 from fuzzywing.study.options import StudyOptions
 from fuzzywing.study.parallel import Workers, kernel_outputs, study_workers
@@ -44,7 +44,7 @@ class _Samples:
 
     def __init__(self, problem: Problem, keys: tuple[str, ...], n: int, sampler: str,
                  seed: Any) -> None:
-        offsets = {f"design.{v.name}": stats.uniform(loc=-t, scale=2.0 * t)
+        offsets = {DESIGN_PREFIX + v.name: stats.uniform(loc=-t, scale=2.0 * t)
                    for v, t in zip(problem.design.variables, problem.design.tolerance,
                                    strict=True)}
         params = {}
