@@ -8,6 +8,7 @@ import pytest
 from fuzzywing.analysis.landing import landing_response, tire_deflection_energy
 from fuzzywing.exceptions import DomainError
 from fuzzywing.units import ureg
+from reference_landing import reference_landing
 
 # Table 1 (alpha, beta) = (1.25e6 lbf/ft^1.22, 1.22), Table 3 (560,360 lbf/in^1.21, 1.21), in SI
 TIRE_EX1 = (ureg.Quantity(1.25e6, "lbf/ft**1.22").to_base_units().magnitude, 1.22)
@@ -182,30 +183,30 @@ def test_example2_load_cases_run_on_the_finite_element_wing():
 
 
 
-# -- the batched path (fixed-step RK4 over the whole batch) against the solve_ivp reference -------
+# -- the production integrator (fixed-step RK4) against the solve_ivp reference ---------------------
 
 
-def _errors(res, tight):
-    """Relative deviations from the tight solution of the peaks and of the histories."""
-    out = {name: np.max(np.abs(getattr(res, name) / getattr(tight, name) - 1.0))
-           for name in ("max_tire_deflection", "max_tire_force")}
-    if np.any(tight.stress):  # a rigid airplane has no wing stress
-        out["max_stress"] = np.max(np.abs(res.max_stress / tight.max_stress - 1.0))
-        out["stress"] = np.max(np.abs(res.stress - tight.stress)) / np.max(tight.stress)
-    out["heave"] = np.max(np.abs(res.heave - tight.heave)) / np.max(np.abs(tight.heave))
-    return out
+def _against_reference(kw, sample_kw, rtol=1e-10):
+    """Production landing of a batch against the reference, one sample at a time.
 
-
-def _check_against_tight(run):
-    # the reference's own error: the default (rtol 1e-6) against rtol 1e-10; the batched path
-    # must be at least as close to the tight solution as the reference, or within 1e-5
-    # relative of it
-    ref, tight, bat = run(batched=False), run(batched=False, rtol=1e-10), run(batched=True)
-    assert ref.success and tight.success and bat.success
-    err_ref, err_bat = _errors(ref, tight), _errors(bat, tight)
-    for name, err in err_bat.items():
-        assert err <= max(err_ref[name], 1e-5), (name, err, err_ref[name])
-    return ref, tight, bat
+    ``kw`` are landing_response's arguments with batch arrays; ``sample_kw(i)`` gives sample
+    ``i``'s arguments of :func:`reference_landing`. Returns the largest relative deviations of
+    the peak compression and of the heave history.
+    """
+    res = landing_response(**kw)
+    assert res.success
+    worst = {"peak": 0.0, "heave": 0.0, "modal": 0.0}
+    for i in range(res.max_tire_deflection.size):
+        ref = reference_landing(n_out=res.t.shape[1], rtol=rtol, **sample_kw(i))
+        np.testing.assert_allclose(res.t[i], ref["t"], rtol=1e-12)
+        worst["peak"] = max(worst["peak"], abs(res.max_tire_deflection[i]
+                                               / ref["max_compression"] - 1.0))
+        worst["heave"] = max(worst["heave"], np.max(np.abs(res.heave[i] - ref["heave"]))
+                             / np.max(np.abs(ref["heave"])))
+        if ref["modal"].size:
+            worst["modal"] = max(worst["modal"], np.max(np.abs(res.modal[i] - ref["modal"]))
+                                 / np.max(np.abs(ref["modal"])))
+    return res, worst
 
 
 #: The data varied in the landing samples (with the designs).
@@ -214,49 +215,103 @@ LANDING_KEYS = ("material.youngs_modulus", "geometry.semispan", "landing.gear_st
                 "landing.unsprung_weight", "landing.lift_factor")
 
 
-def test_batched_path_matches_the_reference_on_varied_example1_samples(example1,
-                                                                       varied_example1):
-    from fuzzywing.analysis.landing import landing_of_model
+def _model_inputs(model, params, options, n_modes):
+    """landing_response's arguments for a structural model, as landing_of_model forms them."""
+    from fuzzywing.analysis._dynamics import half_airplane_mass, modal_basis
 
+    basis = modal_basis(model, n_modes)
+    unsprung = np.asarray(params["landing.unsprung_weight"], float) / 9.80665
+    b = model.batch
+    kw = dict(mass=half_airplane_mass(model, params, options) - unsprung,
+              unsprung_mass=np.broadcast_to(unsprung, (b,)),
+              sink_velocity=np.broadcast_to(params["landing.sink_velocity"], (b,)),
+              tire_alpha=np.broadcast_to(params["landing.tire_alpha"], (b,)),
+              tire_beta=np.broadcast_to(params["landing.tire_beta"], (b,)),
+              duration=np.broadcast_to(params["landing.duration"], (b,)),
+              lift_factor=np.broadcast_to(params["landing.lift_factor"], (b,)),
+              strut_inclination=np.broadcast_to(params["landing.strut_inclination"], (b,)),
+              damping=float(options["structural_damping"]), omega=basis.omega,
+              coupling=basis.coupling, gear_shape=basis.at_station(params["landing.gear_station"]))
+
+    def sample(i):
+        return {k: (v if np.ndim(v) == 0 else np.asarray(v)[i]) for k, v in kw.items()}
+
+    return kw, sample
+
+
+def test_production_matches_the_reference_on_varied_example1_samples(example1,
+                                                                      varied_example1):
+    # 16 varied Example 1 landings, the paper's single bending mode and three modes: the RK4
+    # path (h omega <= 0.03) against solve_ivp at rtol 1e-10, a separately written integrator
     _, model, params = varied_example1(16, 11, LANDING_KEYS)
-    _, _, bat = _check_against_tight(
-        lambda **kw: landing_of_model(model, params, example1.options, **kw).result)
-    # sixteen samples take the batched path by default
-    auto = landing_of_model(model, params, example1.options).result
-    np.testing.assert_array_equal(auto.max_stress, bat.max_stress)
-    # the registered analysis' bounded search gives the maximum of the history
-    lean = landing_of_model(model, params, example1.options, keep_stress=False).result
-    assert lean.stress.shape == (16, 0)
-    np.testing.assert_allclose(lean.max_stress, bat.max_stress, rtol=1e-12)
+    for n_modes in (1, 3):
+        kw, sample = _model_inputs(model, params, example1.options, n_modes)
+        _, worst = _against_reference(kw, sample)
+        # RK4's error is O((h omega)^4) ~ 1e-8 relative (module docstring); the bound leaves a
+        # factor 10 above what the two agree to on these samples
+        assert worst["peak"] < 1e-7 and worst["heave"] < 1e-7 and worst["modal"] < 1e-6, worst
 
 
-def test_batched_path_matches_the_reference_on_example2():
+def test_production_matches_the_reference_on_example2():
     from fuzzywing import load_problem
-    from fuzzywing.analysis.landing import landing_of_model
     from fuzzywing.kernel import _params
     from fuzzywing.structure import build_model
 
     prob = load_problem("example2")
     params, _ = _params(prob, None, 1)
     model = build_model(prob, prob.design.x0[None, :], params)
-    _check_against_tight(lambda **kw: landing_of_model(model, params, prob.options, **kw).result)
+    kw, sample = _model_inputs(model, params, prob.options, int(prob.options["landing_modes"]))
+    _, worst = _against_reference(kw, sample)
+    assert worst["peak"] < 1e-7 and worst["heave"] < 1e-7 and worst["modal"] < 1e-6, worst
 
 
-def test_batched_path_on_rigid_masses_bounces_and_meets_the_energy_balance():
+def test_rigid_masses_bounce_and_meet_the_energy_balance():
     # eight rigid masses, lift = weight: the closed form of the peak; lift below weight: the
     # mass bounces off and lands again (lift-off and re-contact inside steps)
     alpha, beta = TIRE_EX1
     mass = np.linspace(2000.0, 9000.0, 8)
     kw = dict(mass=mass, sink_velocity=SINK_EX1, tire_alpha=alpha, tire_beta=beta,
               duration=0.3, n_out=301)
-    bat = landing_response(lift_factor=1.0, batched=True, **kw)
+    res = landing_response(lift_factor=1.0, **kw)
     exact = [tire_deflection_energy(m, SINK_EX1, alpha, beta) for m in mass]
-    np.testing.assert_allclose(bat.max_tire_deflection, exact, rtol=1e-6)
+    np.testing.assert_allclose(res.max_tire_deflection, exact, rtol=1e-7)
     lf = np.linspace(0.0, 0.7, 8)
-    _, tight, bat = _check_against_tight(
-        lambda **k: landing_response(lift_factor=lf, stress=None, **{**kw, **k}))
-    contacts = np.diff((tight.tire_force > 0).astype(int), axis=1)
+    res, worst = _against_reference(
+        {**kw, "lift_factor": lf},
+        lambda i: dict(mass=mass[i], sink_velocity=SINK_EX1, tire_alpha=alpha, tire_beta=beta,
+                       duration=0.3, lift_factor=lf[i]))
+    # each bounce's lift-off and re-contact is located on the step's cubic interpolant, an
+    # O(h^4) error in the crossing time (h = 1 ms here) that the heave then carries: 1e-7
+    assert worst["peak"] < 1e-7 and worst["heave"] < 1e-6, worst
+    contacts = np.diff((res.tire_force > 0).astype(int), axis=1)
     assert np.all((contacts > 0).sum(axis=1) >= 1)  # a second touchdown on every sample
+
+
+@pytest.mark.parametrize("others", [1, 7, 999])
+def test_a_landing_does_not_depend_on_its_batch(example1, others):
+    # the same Example 1 design alone and among 1, 7 or 999 others of varied data (their own
+    # step counts differ): equal to 1e-12
+    from fuzzywing.kernel import analyze
+
+    rng = np.random.default_rng(others)
+    x0 = example1.design.x0
+    x = x0 * (1.0 + 0.3 * rng.uniform(-1.0, 1.0, (others + 1, x0.size)))
+    params = {k: example1.value(k) * (1.0 + 0.2 * rng.uniform(-1.0, 1.0, others + 1))
+              for k in ("landing.sink_velocity", "landing.tire_alpha", "landing.lift_factor",
+                        "material.youngs_modulus")}
+    # a companion with a stiff wing and tire: more RK4 steps per output than the design's
+    params["material.youngs_modulus"][0] *= 6.0
+    params["landing.tire_alpha"][0] *= 6.0
+    x[3 % (others + 1)] = x0
+    for v in params.values():
+        v[3 % (others + 1)] = v.mean()
+    one = analyze(example1, x=x[3 % (others + 1)],
+                  params={k: v[3 % (others + 1)] for k, v in params.items()},
+                  analyses=["landing"])
+    many = analyze(example1, x=x, params=params, analyses=["landing"])
+    for name in ("stress_landing", "landing_tire_force", "landing_tire_deflection"):
+        np.testing.assert_allclose(many[name][3 % (others + 1)], one[name][0], rtol=1e-12,
+                                   err_msg=name)
 
 
 @pytest.mark.parametrize("n_modes", [1, 3])
@@ -265,7 +320,7 @@ def test_precomputed_rk4_step_equals_the_stagewise_step(n_modes):
     # the earlier stage forces) against the stage-by-stage RK4 of the same equations, for
     # samples on the tire, in the air, and on the tire with a stage leaving it
     from fuzzywing.analysis._dynamics import rigid_modal_mass
-    from fuzzywing.analysis.landing import _Batch, _StepOperator
+    from fuzzywing.analysis.landing.stepping import LandingEquations, StepOperator
 
     rng = np.random.default_rng(21)
     b, n1 = 6, n_modes + 1
@@ -282,7 +337,7 @@ def test_precomputed_rk4_step_equals_the_stagewise_step(n_modes):
     gvec = np.zeros((b, 2 * n1))
     gvec[:, n1:] = np.einsum("bij,bj->bi", minv, bvec) * cos_t[:, None]
     alpha, beta = TIRE_EX1
-    eq = _Batch(amat, gvec, bvec, np.full(b, alpha), np.full(b, beta), np.full(b, SINK_EX1),
+    eq = LandingEquations(amat, gvec, bvec, np.full(b, alpha), np.full(b, beta), np.full(b, SINK_EX1),
                 np.full(b, -2.0), cos_t)
     h = np.full(b, 2e-4) * rng.uniform(0.5, 1.5, b)
     contact = np.array([True, True, False, False, True, True])
@@ -295,7 +350,7 @@ def test_precomputed_rk4_step_equals_the_stagewise_step(n_modes):
     y[5, 0] = SINK_EX1 * t[5] + 1e-6                      # on the tire, lifting off in-step
     y[5, n1] = 2.0 * SINK_EX1
     ref = eq.rk4(t, y, h, contact)
-    op = _StepOperator(eq, h, contact)
+    op = StepOperator(eq, h, contact)
     z = op.project(np.ascontiguousarray(y.T))
     ns = 2 * n1
     off = op.offsets(k, 1)[0] - z[ns:]
@@ -314,3 +369,42 @@ def test_precomputed_rk4_step_equals_the_stagewise_step(n_modes):
     new2 = op.step(z, off, eq.beta, np.empty((4, b))).T
     assert np.all(np.abs(new2 - ref2) <= 1e-12 * scale)
     assert not np.allclose(ref2[0], ref[0], rtol=1e-6)  # the force did act on sample 0
+
+
+@pytest.mark.parametrize("contact", [True, False])
+def test_float_step_of_one_sample_equals_the_array_step(contact):
+    # a batch of one steps on Python floats (FloatStep): the operator's arithmetic in its own
+    # order, so equal to the array step to rounding, on the tire and in the air
+    from fuzzywing.analysis._dynamics import rigid_modal_mass
+    from fuzzywing.analysis.landing.stepping import FloatStep, LandingEquations, StepOperator
+
+    rng = np.random.default_rng(5)
+    n1 = 3
+    cp = rng.uniform(0.5, 2.0, (1, n1 - 1))
+    mg = rigid_modal_mass(np.array([4000.0]), cp)
+    minv = np.linalg.inv(mg)
+    amat = np.zeros((1, 2 * n1, 2 * n1))
+    amat[:, :n1, n1:] = np.eye(n1)
+    amat[:, n1:, 1:n1] = -minv[:, :, 1:] * np.array([30.0, 80.0]) ** 2
+    bvec = np.array([[1.0, 0.01, -0.02]])
+    gvec = np.zeros((1, 2 * n1))
+    gvec[:, n1:] = np.einsum("bij,bj->bi", minv, bvec)
+    alpha, beta = TIRE_EX1
+    eq = LandingEquations(amat, gvec, bvec, np.array([alpha]), np.array([beta]),
+                          np.array([SINK_EX1]), np.array([0.0]), np.array([1.0]))
+    op = StepOperator(eq, np.array([3e-4]), np.array([contact]))
+    fast = FloatStep(op)
+    y = rng.normal(size=(2 * n1, 1)) * 1e-3
+    z = op.project(y)
+    off = op.offsets(7, 1)[0] - z[2 * n1:]
+    np.testing.assert_allclose(fast.project(y[:, 0].tolist()), z[:, 0], rtol=1e-14, atol=0)
+    new = op.step(z, off, eq.beta, np.empty((4, 1)))[:, 0]
+    np.testing.assert_allclose(fast.step(z[:, 0].tolist(), off[:, 0].tolist()), new,
+                               rtol=1e-14, atol=1e-14 * np.abs(new).max())
+    # refresh follows the contact state: with the stages compressed, the tire's force makes
+    # the other state's step differ
+    assert np.all(off[:4, 0] > 0.0)
+    op.set_contact(np.array([0]), np.array([not contact]))
+    fast.refresh()
+    other = np.array(fast.step(z[:, 0].tolist(), off[:, 0].tolist()))
+    assert np.abs(other - new).max() > 1e-9 * np.abs(new).max()

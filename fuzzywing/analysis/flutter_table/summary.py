@@ -1,31 +1,13 @@
-r"""The flutter summary of one design: V-g and V-f tables in the convention of Nastran SOL 145.
+"""The flutter summary of one design: eigenvalues by branch on a Mach grid, the crossing.
 
-A flutter engineer reads the per-mode blocks of MSC Nastran's flutter summary first: for each
-mode branch, the damping ``g`` and the frequency against the flight condition (here the Mach
-number at the fixed air data of ``[flight]``). This module builds the same picture from the
-piston-theory aeroelastic system of :mod:`fuzzywing.analysis.flutter`:
-
-* the eigenvalues ``p`` of the state matrix ``A(M)`` on a Mach grid, ordered by branch with
-  :func:`~fuzzywing.analysis.flutter.track_modes` (eigenvector correlation), branch ``j``
-  starting at the in-vacuo mode ``j``;
-* the damping ``g = 2 Re(p) / |Im(p)|`` (Nastran's: ``p = omega (g / 2 +- i)``, so ``g`` is
-  twice the damping ratio for light damping) and the frequency ``|Im(p)|``;
-* the flutter point of :func:`~fuzzywing.analysis.flutter.find_flutter`, inserted exactly into
-  the grid, and the branch that crosses there (the critical mode).
-
-:func:`flutter_summary` computes it, :func:`format_flutter_table` prints it and
-:func:`plot_vg` draws the V-g and V-f pictures. Mode and branch numbers are 0-based in the
-data (:class:`FlutterSummary`, its frame and dict) and 1-based in text and plots, as Nastran
-prints them.
+See :mod:`fuzzywing.analysis.flutter_table` for the conventions.
 """
 
 from __future__ import annotations
 
-import io
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -39,14 +21,12 @@ from fuzzywing.analysis.flutter import (
     flutter_system,
     track_modes,
 )
-from fuzzywing.exceptions import DomainError, FuzzyWingError
-from fuzzywing.io import atomic_write_bytes
+from fuzzywing.exceptions import DomainError
 from fuzzywing.kernel import analysis_context
 from fuzzywing.problem import Problem
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
-    from matplotlib.figure import Figure
 
 __all__ = [
     "FREQUENCY_MATCH",
@@ -55,8 +35,6 @@ __all__ = [
     "TABLE_ROW_STEP",
     "FlutterSummary",
     "flutter_summary",
-    "format_flutter_table",
-    "plot_vg",
 ]
 
 #: Largest Mach step of the default grid [-]: fine enough that the eye follows each branch
@@ -340,206 +318,3 @@ def _critical_branch(lam: np.ndarray, freq_f: float, omega: np.ndarray) -> int:
     near = np.abs(np.abs(lam.imag) - freq_f) <= FREQUENCY_MATCH * scale  # False for NaN
     candidates = np.flatnonzero(near) if near.any() else np.arange(lam.size)
     return int(candidates[np.argmin(np.abs(lam.real[candidates]))])
-
-
-# -- the table ---------------------------------------------------------------------------------
-
-
-def format_flutter_table(summary: FlutterSummary, problem: Problem, *,
-                         row_step: float = TABLE_ROW_STEP) -> str:
-    """Return the per-mode V-g / V-f text table of ``summary``, in the style of Nastran.
-
-    One block per mode: a header with the mode number (1-based) and its natural frequency
-    [Hz, rad/s], then rows of Mach number [-], damping ``g`` [-], frequency [Hz, rad/s] and
-    the eigenvalue's real and imaginary parts [1/s], about every ``row_step`` in Mach and at
-    the flutter point (marked). A closing line names the flutter Mach number, the flutter
-    frequency, the critical mode and the coalescing modes, or says plainly that the search
-    found no flutter in its range.
-
-    Parameters
-    ----------
-    summary : FlutterSummary
-        The result of :func:`flutter_summary`.
-    problem : Problem
-        The problem it was made from (name and title of the heading).
-    row_step : float
-        Mach spacing of the printed rows [-].
-
-    Returns
-    -------
-    str
-        The table, without a trailing newline.
-
-    """
-    if not (math.isfinite(row_step) and row_step > 0):
-        raise DomainError(f"row_step must be a positive number, found {row_step}",
-                          quantity="row_step")
-    rows = _table_rows(summary.mach, summary.flutter_index, row_step)
-    kf = summary.flutter_index
-    lines = [f"{problem.name}: flutter summary, V-g and V-f by mode ({problem.title})",
-             f"{summary.n_modes} modes; damping g = 2 Re(p) / |Im(p)|; Mach and g "
-             f"dimensionless, p in 1/s", ""]
-    header = (f"{'MACH':>9} {'DAMPING g':>12} {'FREQ [Hz]':>11} {'FREQ [rad/s]':>13} "
-              f"{'REAL p':>12} {'IMAG p':>12}")
-    for j in range(summary.n_modes):
-        w0 = float(summary.natural_frequency[j])
-        lines += [f"MODE {j + 1}   natural frequency {w0 / _TWO_PI:.4f} Hz "
-                  f"({w0:.4f} rad/s)", header]
-        for k in rows:
-            p = summary.eigenvalues[k, j]
-            w = float(summary.frequency[k, j])
-            mark = ""
-            if k == kf:
-                mark = "  <- flutter" if j == summary.critical_mode else "  (M_F)"
-            lines.append(f"{summary.mach[k]:>9.4f} {_fmt_g(summary.damping[k, j]):>12} "
-                         f"{w / _TWO_PI:>11.4f} {w:>13.4f} {p.real:>12.4e} "
-                         f"{p.imag:>12.4e}{mark}")
-        lines.append("")
-    lines.append(_verdict(summary))
-    return "\n".join(lines)
-
-
-def _fmt_g(g: float) -> str:
-    # rounded first so that a root-finder residual of -1e-12 prints as 0, not -0
-    return "nan" if math.isnan(g) else f"{round(float(g), 5) + 0.0:.5f}"
-
-
-def _table_rows(mach: np.ndarray, flutter_index: int, step: float) -> list[int]:
-    """Rows nearest to ``mach[0] + k step``, the last one and the flutter point."""
-    span = float(mach[-1] - mach[0])
-    targets = mach[0] + step * np.arange(math.floor(span / step + 1e-9) + 1)
-    rows = {int(np.argmin(np.abs(mach - t))) for t in targets}
-    rows.add(mach.size - 1)
-    if flutter_index >= 0:
-        rows.add(flutter_index)
-    return sorted(rows)
-
-
-def _verdict(summary: FlutterSummary) -> str:
-    lo, hi = summary.search_range
-    if summary.found:
-        wf = summary.flutter_frequency
-        pair = " and ".join(str(m + 1) for m in summary.coalescing_modes) or "n/a"
-        # a crossing at zero frequency is static divergence, not flutter
-        what = "DIVERGENCE" if wf == 0 else "FLUTTER"
-        return (f"{what} at Mach M_F = {summary.flutter_mach:.6f}, frequency "
-                f"{wf / _TWO_PI:.6g} Hz ({wf:.6g} rad/s); critical mode "
-                f"{summary.critical_mode + 1}; coalescing modes {pair}")
-    # never a flutter Mach number at an end of the range: the search saw no crossing there
-    if summary.unstable_at_start:
-        j = int(np.argmax(summary.eigenvalues[0].real))
-        return (f"NO FLUTTER CROSSING FOUND: the system is already unstable at the start of "
-                f"the search, Mach {lo:g} (mode {j + 1}, g = {_fmt_g(summary.damping[0, j])}); "
-                f"search range Mach {lo:g} to {hi:g}")
-    return (f"NO FLUTTER FOUND: every mode stays stable over the search range Mach {lo:g} "
-            f"to {hi:g}")
-
-
-# -- the pictures ------------------------------------------------------------------------------
-
-
-def plot_vg(summary: FlutterSummary, directory: str | Path, *,
-            title: str | None = None) -> list[Path]:
-    """Write the V-g and V-f pictures ``vg.png`` and ``vf.png`` into ``directory``.
-
-    V-g: damping ``g`` [-] against Mach number [-], with the line ``g = 0``; V-f: frequency
-    [Hz] against Mach number. One colour per mode (legend with its natural frequency
-    [Hz]); the flutter point is marked on both (marker on the critical branch, dotted
-    vertical line at ``M_F``, annotation). The ``g`` axis shows at most ``-1 <= g <= 1``,
-    Nastran's usual window, so that a branch becoming nearly real does not flatten the others.
-    Each file is written to a temporary file of ``directory`` first and moved into place.
-
-    Parameters
-    ----------
-    summary : FlutterSummary
-        The result of :func:`flutter_summary`.
-    directory : str or pathlib.Path
-        Output directory (created if missing).
-    title : str, optional
-        Prefix of the titles (e.g. the problem name).
-
-    Returns
-    -------
-    list of pathlib.Path
-        ``[directory / "vg.png", directory / "vf.png"]``.
-
-    Raises
-    ------
-    FuzzyWingError
-        If matplotlib is not installed.
-
-    """
-    try:
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.figure import Figure
-    except ImportError as exc:  # pragma: no cover - matplotlib is in the plot and test extras
-        raise FuzzyWingError("flutter plots need matplotlib (pip install "
-                             "'fuzzywing[plot]')") from exc
-    out = Path(directory)
-    out.mkdir(parents=True, exist_ok=True)
-    prefix = f"{title}: " if title else ""
-    paths = []
-    for name, quantity in (("vg.png", "damping"), ("vf.png", "frequency")):
-        # a Figure with its own Agg canvas: no pyplot state, no global backend switch
-        fig = Figure(figsize=(8.0, 5.5), constrained_layout=True)
-        FigureCanvasAgg(fig)
-        _draw(fig, summary, quantity, prefix)
-        path = out / name
-        _save_atomic(fig, path)
-        paths.append(path)
-    return paths
-
-
-def _draw(fig: Figure, summary: FlutterSummary, quantity: str, prefix: str) -> None:
-    ax = fig.add_subplot()
-    colours = [f"C{j % 10}" for j in range(summary.n_modes)]
-    if quantity == "damping":
-        values = summary.damping
-        ax.axhline(0.0, color="k", linewidth=0.8)
-        ax.set_ylabel("damping g = 2 Re(p) / |Im(p)| [-]")
-        ax.set_title(f"{prefix}V-g: damping of each mode against Mach number")
-    else:
-        values = summary.frequency / _TWO_PI
-        ax.set_ylabel("frequency |Im(p)| / 2 pi [Hz]")
-        ax.set_title(f"{prefix}V-f: frequency of each mode against Mach number")
-    for j in range(summary.n_modes):
-        f0 = float(summary.natural_frequency[j]) / _TWO_PI
-        ax.plot(summary.mach, values[:, j], color=colours[j],
-                label=f"mode {j + 1} (f0 = {f0:#.4g} Hz)")
-    if quantity == "damping":
-        finite = values[np.isfinite(values)]
-        if finite.size:
-            top = min(max(float(finite.max()), 0.0), 1.0)
-            bottom = max(min(float(finite.min()), 0.0), -1.0)
-            pad = 0.05 * (top - bottom or 1.0)
-            ax.set_ylim(bottom - pad, top + pad)
-    ax.set_xlabel("Mach number M [-]")
-    ax.set_xlim(float(summary.mach[0]), float(summary.mach[-1]))
-    ax.grid(True, alpha=0.3)
-    if summary.found and summary.critical_mode >= 0:
-        mf, j = summary.flutter_mach, summary.critical_mode
-        yf = float(values[summary.flutter_index, j])
-        ax.axvline(mf, color="0.3", linestyle=":", linewidth=1.2)
-        ax.plot([mf], [yf], marker="o", markersize=9, markerfacecolor="none",
-                markeredgecolor="k", markeredgewidth=1.6, linestyle="none",
-                label=f"flutter, mode {j + 1}")
-        wf = summary.flutter_frequency
-        ax.annotate(f"flutter: M_F = {mf:.4g}\nf_F = {wf / _TWO_PI:.4g} Hz "
-                    f"({wf:.4g} rad/s)", xy=(mf, yf), xytext=(-12, 24),
-                    textcoords="offset points", ha="right", fontsize="small",
-                    bbox={"boxstyle": "round", "fc": "white", "ec": "0.6"},
-                    arrowprops={"arrowstyle": "->", "color": "0.3"})
-    else:
-        lo, hi = summary.search_range
-        note = f"already unstable at Mach {lo:g}, the start of the search (range {lo:g} to " \
-            f"{hi:g})" if summary.unstable_at_start else \
-            f"no flutter found for Mach {lo:g} to {hi:g}"
-        ax.text(0.02, 0.04, note, transform=ax.transAxes, fontsize="small")
-    ax.legend(loc="best", fontsize="small")
-
-
-def _save_atomic(fig: Figure, path: Path) -> None:
-    """Save ``fig`` as PNG at ``path`` atomically (:func:`fuzzywing.io.atomic_write_bytes`)."""
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110)
-    atomic_write_bytes(path, buf.getvalue())
