@@ -29,7 +29,7 @@ import scipy.optimize
 from numpy.typing import NDArray
 from scipy.optimize import OptimizeResult
 
-from .problem import NLP
+from .problem import NLP, unbounded
 from .result import STATUS_MESSAGES, OptimResult, callback_reporter
 
 Array = NDArray[np.float64]
@@ -44,9 +44,26 @@ LAMBDA_TOL = 1e-5
 INTERIOR_FTOL = 1e-6
 
 
+class _Stop(Exception):
+    """Raised inside the penalty function to end the inner solve (unbounded, budget)."""
+
+    def __init__(self, status: int, detail: str) -> None:
+        super().__init__(detail)
+        self.status, self.detail = status, detail
+
+
 @dataclass
 class PenaltyOptions:
-    """Options of ``method="penalty"`` (see :func:`optim.minimize`)."""
+    """Options of ``method="penalty"`` (see :func:`optim.minimize`).
+
+    ``maxiter`` bounds the subproblems and ``inner_maxiter`` the iterations of each;
+    ``maxfev`` (None: no limit) bounds the objective evaluations of the whole run, those of
+    finite differences included, as scipy counts ``nfev``. Success needs, beyond the settled
+    objective, constraints and multiplier estimates, a final point whose scaled KKT residual
+    (stationarity of the Lagrangian with the penalty's multiplier estimates, projected on the
+    box, and complementarity, scaled as the SQP's) is at most ``kkt_tol``: a failed inner
+    solve, or one stopped where the functions are not finite, never reads as success.
+    """
 
     maxiter: int = 50
     tol: float = 1e-8
@@ -59,6 +76,10 @@ class PenaltyOptions:
     eps0: float = 0.1
     inner_maxiter: int = 1000
     inner_gtol: float = 1e-9
+    maxfev: int | None = None
+    #: the worst final residual over the smooth Hock-Schittkowski problems of the tests is
+    #: 1.4e-5 (hs113), the points the method stops at short of a minimum reach 0.1-1
+    kkt_tol: float = 1e-4
     inner: str = "L-BFGS-B"
     finite_diff: str = "forward"
     disp: bool = False
@@ -73,7 +94,9 @@ class PenaltyOptions:
                              f"{', '.join(PENALTY_TYPES)}")
         if int(self.maxiter) < 1 or int(self.inner_maxiter) < 1:
             raise ValueError("maxiter and inner_maxiter must be >= 1")
-        for name in ("tol", "ctol", "r0", "r_limit", "eps0", "inner_gtol"):
+        if self.maxfev is not None and int(self.maxfev) < 1:
+            raise ValueError(f"maxfev must be >= 1 or None, got {self.maxfev}")
+        for name in ("tol", "ctol", "r0", "r_limit", "eps0", "inner_gtol", "kkt_tol"):
             if not float(getattr(self, name)) > 0.0:
                 raise ValueError(f"{name} must be > 0, got {getattr(self, name)}")
         if not float(self.growth) > 1.0:
@@ -144,18 +167,24 @@ def minimize_penalty(nlp: NLP, opts: PenaltyOptions,
     nit = 0
     inner_msg = ""
     fx = f0
+    nonfinite = [0]  # evaluations where the functions were not finite
     while True:
         eps = eps0 * np.sqrt(r / r_first)
 
         def pen(z: Array, r: float = r, eps: float = eps, lam_e: Array = lam_e,
                 lam_i: Array = lam_i) -> tuple[float, Array]:
+            if opts.maxfev is not None and nlp.nfev >= int(opts.maxfev):
+                raise _Stop(8, f"maxfev = {int(opts.maxfev)} objective evaluations")
             fz = nlp.f(z)
+            if unbounded(z, fz, f0, nlp.x0):
+                raise _Stop(7, f"f = {fz:.3g} at max |x_i| = {float(np.max(np.abs(z))):.3g}")
             raw = nlp.raw(z)
             cez, ciz = nlp.cons(z, raw)
             if not np.isfinite(fz) or not np.all(np.isfinite(cez)) or not np.all(
                     np.isfinite(ciz)):
                 # L-BFGS-B cannot digest inf; a huge finite value makes its line search
                 # step back the way NaN/inf would in the SQP line search
+                nonfinite[0] += 1
                 return HUGE, np.zeros(nlp.n)
             g = nlp.grad(z, fz)
             JE, JI = nlp.cons_jac(z, raw)
@@ -172,7 +201,11 @@ def minimize_penalty(nlp: NLP, opts: PenaltyOptions,
                 grad = g + r * (JI.T @ dph) + (2.0 / r) * (JE.T @ cez)
             return float(val), grad
 
-        inner = _inner_solve(pen, x, bounds, nlp, opts)
+        try:
+            inner = _inner_solve(pen, x, bounds, nlp, opts)
+        except _Stop as stop:
+            status, inner_msg = stop.status, stop.detail
+            break
         x_new = np.clip(inner.x, nlp.lb, nlp.ub)
         fx = nlp.f(x_new)
         ce, ci = nlp.cons(x_new)
@@ -235,18 +268,59 @@ def minimize_penalty(nlp: NLP, opts: PenaltyOptions,
         f_prev = fx
 
     viol = NLP.violation(ce, ci)
+    kkt = {"stationarity": np.nan, "complementarity": np.nan}
+    if status == 0:
+        kkt = _final_kkt(nlp, x, ce, ci, r, eps, lam_e, lam_i, exterior)
+        if not (kkt["stationarity"] <= opts.kkt_tol and kkt["complementarity"] <= opts.kkt_tol):
+            status = 6
+            inner_msg = (f"{inner_msg}; the final point is not a KKT point: scaled "
+                         f"stationarity {kkt['stationarity']:.2e}, complementarity "
+                         f"{kkt['complementarity']:.2e} (kkt_tol = {opts.kkt_tol:g})")
     message = STATUS_MESSAGES[status]
     if status == 0:
         message = ("Optimization terminated successfully (constraints satisfied, objective and "
-                   "multiplier estimates settled).")
-    if status in (1, 6):
-        message += f" Last inner solve: {inner_msg}"
+                   "multiplier estimates settled, scaled KKT conditions satisfied).")
+    if status in (1, 6, 7, 8):
+        message += f" Last inner solve: {inner_msg}" if status in (1, 6) else f" {inner_msg}."
+    if nonfinite[0] and status != 0:
+        message += (f" The objective or constraints were not finite at {nonfinite[0]} of the "
+                    "points tried.")
     if status == 1 and viol > opts.ctol:
         message += f" The last iterate violates the constraints by {viol:.3g}."
     return OptimResult(
         x=x, fun=fx, success=status == 0, status=status, message=message, nit=nit,
-        nfev=nlp.nfev, njev=nlp.njev, ncev=nlp.ncev, maxcv=viol,
+        nfev=nlp.nfev, njev=nlp.njev, ncev=nlp.ncev, maxcv=viol, kkt=kkt,
         multipliers={"eq": lam_e, "ineq": lam_i,
                      "constraints": nlp.split_multipliers(lam_e, lam_i)},
         method="penalty", penalty_type=opts.penalty_type, history=history,
     )
+
+
+def _final_kkt(nlp: NLP, x: Array, ce: Array, ci: Array, r: float, eps: float, lam_e: Array,
+               lam_i: Array, exterior: bool) -> dict[str, float]:
+    """Scaled KKT residuals at the final point, with the penalty's multiplier estimates.
+
+    The estimates are those the last penalty function implies at its minimiser: for the
+    augmented Lagrangian ``lam - r c`` (inequalities clipped at 0), for the interior penalty
+    ``-r phi'(c_I)`` and ``-2 c_E / r``. Stationarity is the gradient of the Lagrangian
+    projected on the box (a component at a bound counts only where it points inward); both
+    residuals are scaled as the SQP's (:func:`optim.sqp._kkt_scale`).
+    """
+    from .sqp import _kkt_scale
+
+    g = nlp.grad(x)
+    JE, JI = nlp.cons_jac(x)
+    if exterior:
+        le, li = lam_e - r * ce, np.maximum(lam_i - r * ci, 0.0)
+    else:
+        le, li = -2.0 * ce / r, -r * _ext_phi(ci, eps)[1]
+    if not (np.all(np.isfinite(g)) and np.all(np.isfinite(JE)) and np.all(np.isfinite(JI))):
+        return {"stationarity": np.inf, "complementarity": np.inf}
+    res = g - JE.T @ le - JI.T @ li
+    at_lb = x <= nlp.lb
+    at_ub = x >= nlp.ub
+    res = np.where(at_lb, np.minimum(res, 0.0), np.where(at_ub, np.maximum(res, 0.0), res))
+    scale = _kkt_scale(g, JE, JI, le, li)
+    comp = float(np.max(np.abs(li * ci), initial=0.0))
+    return {"stationarity": float(np.max(np.abs(res), initial=0.0)) / scale,
+            "complementarity": comp / scale}

@@ -240,8 +240,16 @@ class NLP:
         out = self._fun(x, *self._args)
         if self._fun_and_grad:
             fval, grad = out
-            return float(np.asarray(fval).item()), np.asarray(grad, dtype=float).ravel()
-        return float(np.asarray(out).item()), None
+            return _scalar(fval, "fun"), self._checked_gradient(grad, "fun's gradient")
+        return _scalar(out, "fun"), None
+
+    def _checked_gradient(self, grad: Any, label: str) -> Array:
+        """``grad`` as an (n,) float array, or an :class:`InputError` naming its shape."""
+        g = np.asarray(grad, dtype=float)
+        if g.size != self.n or g.ndim > 2:
+            raise InputError(f"{label} has shape {g.shape}, but x has {self.n} elements: "
+                             f"expected shape ({self.n},)")
+        return g.ravel()
 
     def f(self, x: Array) -> float:
         """Objective value at ``x`` (counted in ``nfev``)."""
@@ -261,7 +269,7 @@ class NLP:
             return g.copy()
         if callable(self._jac):
             self.njev += 1
-            return np.asarray(self._jac(x, *self._args), dtype=float).ravel()
+            return self._checked_gradient(self._jac(x, *self._args), "jac")
         if fx is None:
             fx = self.f(x)
         return approx_jacobian(lambda z: np.array([self._call_fun(z)[0]]), x,
@@ -293,7 +301,11 @@ class NLP:
         jacs = []
         for b, blk in enumerate(self.blocks):
             if blk.jac is not None:
-                jb = np.asarray(blk.jac(x), dtype=float).reshape(blk.lb.size, self.n)
+                jb = np.asarray(blk.jac(x), dtype=float)
+                if jb.size != blk.lb.size * self.n:
+                    raise InputError(f"{blk.label}: its jac has shape {jb.shape}, expected "
+                                     f"({blk.lb.size}, {self.n}) (rows: values, columns: x)")
+                jb = jb.reshape(blk.lb.size, self.n)
             else:
                 assert raw is not None
                 jb = approx_jacobian(blk.fun, x, raw[b], self.lb, self.ub, self.fd)
@@ -332,6 +344,29 @@ class NLP:
         for k, (b, i, s, _) in enumerate(self._in_src):
             out[b][i] += s * lam_i[k]
         return out
+
+
+#: An objective below ``-UNBOUNDED_F * max(1, |f(x0)|)``, or an iterate beyond
+#: ``UNBOUNDED_X * max(1, |x0|)`` in magnitude, ends a run as unbounded. A bound on ``f``
+#: alone would not do: on ``f = -x`` L-BFGS-B's steps stall near 1e13 and it follows the
+#: descent through every evaluation it is allowed.
+UNBOUNDED_F = 1e20
+UNBOUNDED_X = 1e12
+
+
+def unbounded(x: Array, fx: float, f0: float, x0: Array) -> bool:
+    """True if ``(x, f(x))`` has run away from the start ``(x0, f0)`` (see :data:`UNBOUNDED_F`)."""
+    size = float(np.max(np.abs(x), initial=0.0))
+    return bool(fx < -UNBOUNDED_F * max(1.0, abs(f0))
+                or size > UNBOUNDED_X * max(1.0, float(np.max(np.abs(x0), initial=0.0))))
+
+
+def _scalar(value: Any, label: str) -> float:
+    """``value`` as a float, or an :class:`InputError` when it is not a single number."""
+    v = np.asarray(value, dtype=float)
+    if v.size != 1:
+        raise InputError(f"{label} must return a scalar, got shape {v.shape}")
+    return float(v.item())
 
 
 def as_sequence(x: Any) -> Sequence:

@@ -19,6 +19,8 @@ STATUS_MESSAGES: dict[int, str] = {
     4: "QP subproblem could not be solved accurately by any back-end.",
     5: "Stopped by the callback.",
     6: "Inner unconstrained minimisation failed.",
+    7: "Problem appears unbounded below.",
+    8: "Function evaluation limit reached.",
 }
 
 

@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .hessian import DampedBFGS, convexify
-from .problem import NLP
+from .problem import NLP, unbounded
 from .qp import QP, QPResult, elastic_qp, get_qp_solver, solve_qp
 from .result import STATUS_MESSAGES, OptimResult, callback_reporter
 
@@ -39,7 +39,7 @@ class SQPOptions:
     """Options of ``method="sqp"`` (see :func:`optim.minimize`)."""
 
     maxiter: int = 200
-    tol: float = 1e-6
+    tol: float = 1e-8
     ctol: float = 1e-8
     ftol: float = 1e-9
     qp_solver: str = "osqp"
@@ -104,6 +104,7 @@ def minimize_sqp(nlp: NLP, opts: SQPOptions,
     lb, ub = nlp.lb, nlp.ub
     x = nlp.x0.copy()
     f = nlp.f(x)
+    f_start = f
     raw = nlp.raw(x)
     ce, ci = nlp.cons(x, raw)
     nlp.check_start(f, ce, ci)
@@ -240,6 +241,9 @@ def minimize_sqp(nlp: NLP, opts: SQPOptions,
         history[-1]["soc"] = soc_used
         x, f, ce, ci, g, JE, JI = x_new, f_new, ce_new, ci_new, g_new, JE_new, JI_new
         nit += 1
+        if unbounded(x, f, f_start, nlp.x0):
+            status = 7
+            break
         if report is not None and report(x, f):
             status = 5
             history.append({"nit": nit, "fun": f, "maxcv": NLP.violation(ce, ci),

@@ -20,7 +20,8 @@ def optimizer_options(opts: StudyOptions) -> dict[str, Any]:
     if opts.method == "sqp":
         return {"qp_solver": opts.qp_solver, "maxiter": opts.maxiter, "tol": opts.tol}
     if opts.method == "penalty":
-        return {"maxiter": opts.maxiter, "tol": opts.tol}
+        # maxiter bounds the work of the whole run, not only the number of subproblems
+        return {"maxiter": opts.maxiter, "inner_maxiter": opts.maxiter, "tol": opts.tol}
     return {"maxiter": opts.maxiter, "ftol": opts.tol}  # scipy SLSQP's names
 
 

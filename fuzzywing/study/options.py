@@ -32,7 +32,9 @@ class StudyOptions:
     qp_solver : str
         QP back-end of the SQP method (``"osqp"``, ``"clarabel"``, ...).
     maxiter : int
-        Optimizer iteration limit.
+        Optimizer iteration limit. For the penalty method it bounds both the subproblems and
+        the inner iterations of each (so ``maxiter**2`` inner iterations at most: without the
+        second bound, 3 subproblems of Example 2 once ran for minutes).
     tol : float
         Optimizer tolerance (scaled KKT conditions).
     alpha : float

@@ -87,3 +87,60 @@ def test_penalty_reports_infeasible_problem():
                          method="penalty")
     assert not res.success
     assert res.maxcv > 0.1
+
+
+# -- failures are reported as failures (never success) -------------------------------------------
+
+
+def _nan_below_half(x):
+    # finite only for x >= 0.5: the minimum of x^2 there is at the edge of the NaN region
+    return np.nan if x[0] < 0.5 else x[0] ** 2
+
+
+def _nan_beyond_one(x):
+    # (x - 3)^2 on [0, 2], NaN beyond x = 1: again no stationary point where it is finite
+    return np.nan if x[0] > 1.0 else (x[0] - 3.0) ** 2
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")
+@pytest.mark.parametrize("fun,x0,bounds", [(_nan_below_half, [2.0], None),
+                                           (_nan_beyond_one, [0.5], [(0.0, 2.0)])])
+def test_penalty_stopped_by_non_finite_values_is_no_success(fun, x0, bounds):
+    # both once reported success (at x = 1.0, and at x = 0.5 with f = 6.25): the inner solve
+    # stalls against the NaN region, where the objective's slope is 2 and -5, not 0
+    res = optim.minimize(fun, x0, bounds=bounds, method="penalty")
+    assert not res.success
+    assert res.status == 6
+    assert res.kkt["stationarity"] > 0.1
+    assert "not finite" in res.message and "KKT" in res.message
+
+
+def test_penalty_on_an_unbounded_problem_ends_with_a_message():
+    # f = -x has no minimum: L-BFGS-B once followed it through 15,000 evaluations per
+    # subproblem for 50 subproblems
+    res = optim.minimize(lambda x: -x[0], [0.0], method="penalty")
+    assert not res.success and res.status == 7
+    assert res.nfev < 10_000  # seen within the first subproblem (was 50 x 15,000)
+    assert "unbounded" in res.message
+
+
+def test_penalty_maxfev_bounds_the_whole_run():
+    # Rosenbrock from (-1.2, 1) needs a few hundred evaluations; 25 stop it early
+    def rosen(x):
+        return 100.0 * (x[1] - x[0] ** 2) ** 2 + (1.0 - x[0]) ** 2
+
+    res = optim.minimize(rosen, [-1.2, 1.0], method="penalty", options={"maxfev": 25})
+    assert not res.success and res.status == 8
+    assert res.nfev <= 25 + 1  # the budget is checked before each evaluation of the penalty
+    full = optim.minimize(rosen, [-1.2, 1.0], method="penalty")
+    assert full.success and full.nfev > 25
+    with pytest.raises(ValueError, match="maxfev"):
+        optim.minimize(rosen, [-1.2, 1.0], method="penalty", options={"maxfev": 0})
+
+
+@pytest.mark.parametrize("method", ["penalty", "sqp"])
+def test_a_gradient_of_the_wrong_shape_is_an_input_error(method):
+    # a 1-element jac on a 2-D problem once gave success (penalty) or a numpy traceback (SQP)
+    with pytest.raises(optim.InputError, match=r"jac has shape \(1,\).*expected shape \(2,\)"):
+        optim.minimize(lambda x: x @ x, [1.0, 2.0], jac=lambda x: np.array([2.0 * x[0]]),
+                       method=method)

@@ -1,7 +1,8 @@
 """SQP on the Hock-Schittkowski problems, through both QP back-ends.
 
-Acceptance: the known optimum f* (closed form or printed in Hock & Schittkowski 1981) to 1e-6
-relative (absolute near f* = 0), and every constraint and bound satisfied to 1e-7.
+Acceptance: the known optimum f* (closed form or printed in Hock & Schittkowski 1981) to 1e-8
+relative (absolute near f* = 0) wherever success is claimed, and every constraint and bound
+satisfied to 1e-7.
 """
 
 import numpy as np
@@ -10,7 +11,7 @@ import pytest
 import optim
 from optim.testing import HS_PROBLEMS
 
-F_REL_TOL = 1e-6
+F_REL_TOL = 1e-8
 FEAS_TOL = 1e-7
 
 
@@ -44,8 +45,8 @@ def test_sqp_reaches_known_optimum(name, qp_solver):
     assert p.maxcv(res.x) <= FEAS_TOL
     assert abs(res.fun - p.fun(res.x)) <= 1e-12 * max(1.0, abs(res.fun))
     assert res.maxcv == pytest.approx(res.maxcv)  # present and a number
-    # documented test: stationarity <= tol (1e-6), or <= 10 tol with a negligible predicted change
-    assert np.isfinite(res.kkt_residual()) and res.kkt_residual() <= 1e-5
+    # documented test: stationarity <= tol (1e-8), or <= 10 tol with a negligible predicted change
+    assert np.isfinite(res.kkt_residual()) and res.kkt_residual() <= 1e-7
 
 
 @pytest.mark.parametrize("name", sorted(HS_PROBLEMS))

@@ -14,8 +14,9 @@ from optim.problem import NLP
 from optim.sqp import _kkt
 from optim.testing import HS_PROBLEMS
 
-#: The bound tests/optim/test_sqp_hs.py puts on the reported residual (10 tol, tol = 1e-6).
-KKT_BOUND = 1e-5
+#: Bound on the true (central-difference) KKT residual where the run stopped on the estimate
+#: at the default tol = 1e-8: the worst of the ten estimated stops is 1.3e-7 (HS23).
+KKT_BOUND = 1e-6
 
 
 def _true_stationarity(p, res):
@@ -44,11 +45,12 @@ def test_estimated_stops_are_kkt_points():
         assert stat <= KKT_BOUND, (name, stat)
         assert comp <= KKT_BOUND, (name, comp)
         assert res.maxcv <= 1e-8
-    # the stop is not a dead letter: it ends 21 of the 42 runs (docs/optim.md)
-    assert estimated >= 15
+        assert p.f_error(res.fun) <= 1e-8, name
+    # the stop is not a dead letter: it ends 10 of the 42 runs (docs/optim.md)
+    assert estimated >= 8
 
 
-@pytest.mark.parametrize("name", ["hs076", "hs113"])
+@pytest.mark.parametrize("name", ["hs076", "hs100"])
 def test_estimate_saves_the_last_gradient(name):
     p = HS_PROBLEMS[name]
     kw = dict(bounds=p.bounds, constraints=p.constraints())
@@ -76,7 +78,7 @@ def test_auto_does_not_estimate_with_an_analytic_gradient():
     assert res.success and not res.kkt["estimated"]
     forced = optim.minimize(p.fun, p.x0, jac=grad, bounds=p.bounds,
                             constraints=p.constraints(), options={"kkt_estimate": True})
-    assert forced.success and p.f_error(forced.fun) <= 1e-6
+    assert forced.success and p.f_error(forced.fun) <= 1e-8
 
 
 def test_bad_kkt_estimate_option():
@@ -110,3 +112,11 @@ def test_second_order_correction_only_when_small_and_not_nil():
     assert _soc_worth_trying(d, d + 0.5 * SOC_MAX_RATIO * np.array([0.0, 2.0]))
     assert not _soc_worth_trying(d, d + 2.0 * SOC_MAX_RATIO * np.array([0.0, 2.0]))
     assert not _soc_worth_trying(np.zeros(2), np.ones(2))
+
+
+def test_sqp_on_an_unbounded_problem_ends_with_a_message():
+    # f = -x: the iterates run away; once they passed 1e139 and ended as an iteration limit
+    res = optim.minimize(lambda x: -x[0], [0.0], method="sqp")
+    assert not res.success and res.status == 7
+    assert "unbounded" in res.message
+    assert abs(res.x[0]) < 1e14

@@ -103,3 +103,14 @@ def test_the_nominal_parameters_come_from_the_deterministic_mode(example1, monke
     nominal = example1.nominal()
     assert all(seen[0][k] == nominal[k] for k in seen[0])  # the file's nominal values, exactly
     assert calls and all(p is seen[0] for p in calls)
+
+
+def test_penalty_maxiter_bounds_the_whole_run(example1):
+    # maxiter bounds the penalty method's inner iterations too: two subproblems of at most two
+    # inner iterations each cannot reach the optimum, and say so
+    res = optimize_deterministic(example1, StudyOptions(method="penalty", maxiter=2))
+    assert not res.success
+    assert res.nit <= 2
+    # each inner L-BFGS-B iteration takes a few evaluations of the (value, gradient) pair;
+    # without the inner bound the first subproblem alone took hundreds
+    assert res.nfev <= 2 * 2 * 20
