@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import logging
+import os
 import pkgutil
 import sys
 import traceback
@@ -22,6 +23,7 @@ from fuzzywing.exceptions import FuzzyWingError
 __all__ = ["build_parser", "main"]
 
 EXIT_USAGE = 2  # argparse's own code for bad usage; we use it for bad input too
+EXIT_BROKEN_PIPE = 141  # what a shell reports for a process ended by SIGPIPE (128 + 13)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -56,14 +58,42 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_USAGE
     try:
         return int(args.func(args) or 0)
-    except FuzzyWingError as exc:
+    except BrokenPipeError:
+        # the reader went away (``fuzzywing show example1 | head``): stop quietly, and point
+        # stdout at devnull so that the interpreter's final flush does not fail again
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return EXIT_BROKEN_PIPE
+    except KeyboardInterrupt:
+        print("fuzzywing: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:
+        if not _is_input_error(exc):
+            raise
         if args.verbose:
             traceback.print_exc()
         print(f"fuzzywing: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
-    except KeyboardInterrupt:
-        print("fuzzywing: interrupted", file=sys.stderr)
-        return 130
+
+
+def _is_input_error(exc: BaseException) -> bool:
+    """An error one of the project's packages raised on purpose (bad input, a failed solve).
+
+    Those of :mod:`optim` and :mod:`uncertainty` are imported only here, when one occurs, so
+    that the parser does not pay for importing them.
+    """
+    if isinstance(exc, FuzzyWingError):
+        return True
+    module = type(exc).__module__.split(".")[0]
+    if module == "optim":
+        from optim import OptimError
+
+        return isinstance(exc, OptimError)
+    if module == "uncertainty":
+        from uncertainty import UncertaintyError
+
+        return isinstance(exc, UncertaintyError)
+    return False
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import difflib
 
-__all__ = ["DomainError", "FuzzyWingError", "ProblemFileError", "UnknownNameError"]
+__all__ = ["DomainError", "FuzzyWingError", "OutputError", "ProblemFileError",
+           "UnknownNameError"]
 
 
 class FuzzyWingError(Exception):
@@ -60,3 +61,7 @@ class UnknownNameError(FuzzyWingError, KeyError):
 
     def __str__(self) -> str:  # KeyError would quote the message otherwise
         return str(self.args[0])
+
+
+class OutputError(FuzzyWingError, OSError):
+    """An output folder cannot be created or written (found before any computation starts)."""

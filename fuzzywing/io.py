@@ -15,7 +15,43 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["atomic_write_bytes", "atomic_write_json", "atomic_write_text", "to_jsonable"]
+from fuzzywing.exceptions import OutputError
+
+__all__ = ["atomic_write_bytes", "atomic_write_json", "atomic_write_text", "prepare_output_dir",
+           "to_jsonable"]
+
+
+def _file_mode() -> int:
+    """``0o666`` less the process's umask: the mode ``open()`` would give a new file."""
+    mask = os.umask(0)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
+def prepare_output_dir(path: str | Path, what: str = "--out") -> Path:
+    """Create the folder ``path`` if needed and check that files can be written into it.
+
+    Called before a command computes anything, so that a bad output path costs nothing.
+
+    Raises
+    ------
+    OutputError
+        If ``path`` is an existing file, lies under a file, or is not writable; the message
+        names ``what`` (the option) and the path.
+
+    """
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise OutputError(f"{what} {path}: exists and is not a folder")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(prefix=".write-check.", dir=path)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        reason = exc.strerror or type(exc).__name__
+        raise OutputError(f"{what} {path}: cannot write there ({reason})") from None
+    return path
 
 
 def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
@@ -28,8 +64,9 @@ def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
             fh.write(data)
             fh.flush()
             os.fsync(fh.fileno())
-        # mkstemp makes the file private (0600); results and pictures are for everyone to read
-        os.chmod(tmp, 0o644)
+        # mkstemp makes the file private (0600); a result takes the mode a file created with
+        # open() would have, the user's umask applied
+        os.chmod(tmp, _file_mode())
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

@@ -19,7 +19,16 @@ from fuzzywing.kernel import Response, analyze
 from fuzzywing.problem import Problem, load_problem
 from fuzzywing.units import from_si
 
-__all__ = ["format_response", "parse_design", "register", "run"]
+__all__ = ["add_design_arguments", "format_response", "parse_design", "register", "run"]
+
+
+def add_design_arguments(p: argparse.ArgumentParser) -> None:
+    """``--x`` and ``--outside-bounds``, shared by the commands that analyse one design."""
+    p.add_argument("--x", default="", metavar="NAME=VALUE,...",
+                   help="design variables in the paper's units, e.g. T=1.6,C=18.75 "
+                        "(default: the initial design)")
+    p.add_argument("--outside-bounds", action="store_true",
+                   help="accept --x values outside the design variables' bounds")
 
 
 def register(sub: Any) -> None:
@@ -29,27 +38,37 @@ def register(sub: Any) -> None:
                                    "print the responses (in the paper's units) and the "
                                    "constraint values g_i (feasible where <= 0).")
     p.add_argument("problem", help="built-in problem name or path of a problem file")
-    p.add_argument("--x", default="", metavar="NAME=VALUE,...",
-                   help="design variables in the paper's units, e.g. T=1.6,C=18.75 "
-                        "(default: the initial design)")
+    add_design_arguments(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
 
-def parse_design(problem: Problem, text: str) -> dict[str, float]:
+def parse_design(problem: Problem, text: str | None,
+                 outside_bounds: bool = False) -> dict[str, float]:
     """Parse ``"T=1.6,C=18.75"`` (paper's units) into SI values by design-variable name.
+
+    Parameters
+    ----------
+    problem : Problem
+        The problem whose design variables are named.
+    text : str or None
+        Comma-separated ``NAME=VALUE`` items in each variable's unit; empty or None: none.
+    outside_bounds : bool
+        Accept values outside ``[lower, upper]`` of a variable (the models are checked only
+        within the bounds, and far outside them a load case's time grid can outgrow memory).
 
     Raises
     ------
     UnknownNameError
         For a name that is not a design variable.
     DomainError
-        For a value that is not a finite number.
+        For a value that is not a finite number, or outside the variable's bounds without
+        ``outside_bounds`` (the message names the bound).
 
     """
     out: dict[str, float] = {}
     names = problem.design.names
-    for item in filter(None, (s.strip() for s in text.split(","))):
+    for item in filter(None, (s.strip() for s in (text or "").split(","))):
         name, sep, value = item.partition("=")
         name = name.strip()
         if not sep:
@@ -64,8 +83,16 @@ def parse_design(problem: Problem, text: str) -> dict[str, float]:
         if not math.isfinite(v):
             raise DomainError(f"design variable {name} must be finite, found {value!r}",
                               quantity=name)
-        unit = problem.design.variables[names.index(name)].unit
-        out[name] = v / float(from_si(1.0, unit)) if unit else v
+        var = problem.design.variables[names.index(name)]
+        si = v / float(from_si(1.0, var.unit)) if var.unit else v
+        lo, hi = problem.design.lower[names.index(name)], problem.design.upper[names.index(name)]
+        if not outside_bounds and not lo <= si <= hi:
+            side, bound = ("below its lower", lo) if si < lo else ("above its upper", hi)
+            shown = float(from_si(bound, var.unit)) if var.unit else bound
+            raise DomainError(f"design variable {name} = {v:g} {var.unit} is {side} bound "
+                              f"{shown:g} {var.unit} (--outside-bounds analyses it anyway)",
+                              quantity=name)
+        out[name] = si
     return out
 
 
@@ -109,7 +136,7 @@ def _fmt(v: Any) -> str:
 def run(args: argparse.Namespace) -> int:
     """Load the problem, analyse the design and print the result."""
     problem = load_problem(args.problem)
-    x = parse_design(problem, args.x)
+    x = parse_design(problem, args.x, args.outside_bounds)
     response = analyze(problem, x=x or None)
     if args.json:
         print(json.dumps(response.to_dict(0), indent=2))

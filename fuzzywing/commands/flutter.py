@@ -18,7 +18,8 @@ import json
 from typing import Any
 
 from fuzzywing.analysis.flutter_table import flutter_summary, format_flutter_table, plot_vg
-from fuzzywing.commands.analyze import parse_design
+from fuzzywing.commands.analyze import add_design_arguments, parse_design
+from fuzzywing.io import prepare_output_dir
 from fuzzywing.problem import load_problem
 
 __all__ = ["register", "run"]
@@ -32,9 +33,7 @@ def register(sub: Any) -> None:
                                    "frequency (as MSC Nastran's SOL 145 flutter summary), "
                                    "with the flutter Mach number, frequency and critical mode.")
     p.add_argument("problem", help="built-in problem name or path of a problem file")
-    p.add_argument("--x", default="", metavar="NAME=VALUE,...",
-                   help="design variables in the paper's units, e.g. T=1.6,C=18.75 "
-                        "(default: the initial design)")
+    add_design_arguments(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="DIR", default=None,
                    help="write the V-g and V-f pictures vg.png and vf.png to DIR")
@@ -44,7 +43,9 @@ def register(sub: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     """Load the problem, make the flutter summary of the design, print it and plot it."""
     problem = load_problem(args.problem)
-    x = parse_design(problem, args.x)
+    x = parse_design(problem, args.x, args.outside_bounds)
+    if args.plot:
+        prepare_output_dir(args.plot, "--plot")
     summary = flutter_summary(problem, x or None)
     paths = plot_vg(summary, args.plot, title=problem.name) if args.plot else []
     if args.json:

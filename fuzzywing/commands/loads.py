@@ -18,7 +18,9 @@ import numpy as np
 from fuzzywing.analysis.gust import GustCase
 from fuzzywing.analysis.landing import LandingCase
 from fuzzywing.analysis.taxiing import TaxiCase
-from fuzzywing.exceptions import DomainError, UnknownNameError
+from fuzzywing.commands.analyze import add_design_arguments, parse_design
+from fuzzywing.exceptions import DomainError
+from fuzzywing.io import prepare_output_dir
 from fuzzywing.kernel import analyze
 from fuzzywing.problem import Problem, load_problem
 from fuzzywing.units import from_si, parse_quantity, to_si
@@ -33,8 +35,7 @@ def register(sub: Any) -> None:
                                    "over the runway profile, discrete and power-spectral gust) "
                                    "for one design and print the stresses in the paper's units.")
     p.add_argument("problem", help="built-in problem name or path of a problem file")
-    p.add_argument("--x", metavar="NAME=VALUE[,...]", default=None,
-                   help="design variables in the paper's units (default: the initial design)")
+    add_design_arguments(p)
     p.add_argument("--plot", metavar="DIR", default=None,
                    help="write PNG time histories (landing.png, taxiing.png, gust.png) to DIR")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
@@ -69,23 +70,10 @@ class LoadCases:
         return self.problem.params[key].unit or {"stress": "Pa", "force": "N", "length": "m"}[kind]
 
 
-def _design(problem: Problem, text: str | None) -> np.ndarray:
+def _design(problem: Problem, text: str | None, outside_bounds: bool = False) -> np.ndarray:
     x = problem.design.x0.copy()
-    if not text:
-        return x
-    for item in text.split(","):
-        name, sep, value = item.partition("=")
-        name = name.strip()
-        if not sep:
-            raise DomainError(f"--x expects NAME=VALUE items, found {item!r}", quantity="x")
-        if name not in problem.design.names:
-            raise UnknownNameError("design variable", name, problem.design.names)
-        var = problem.design.variables[problem.design.index(name)]
-        try:
-            q = parse_quantity(f"{value.strip()} {var.unit}")
-        except ValueError as exc:
-            raise DomainError(f"design variable {name}: {exc}", quantity=name) from exc
-        x[problem.design.index(name)] = to_si(q)
+    for name, value in parse_design(problem, text, outside_bounds).items():
+        x[problem.design.index(name)] = value
     return x
 
 
@@ -206,7 +194,10 @@ def write_plots(cases: LoadCases, folder: str | Path) -> list[Path]:
 def run(args: argparse.Namespace) -> int:
     """Load the problem, run the load cases, print them and write the plots."""
     prob = load_problem(args.problem)
-    cases = compute_load_cases(prob, _design(prob, args.x))
+    x = _design(prob, args.x, args.outside_bounds)
+    if args.plot:
+        prepare_output_dir(args.plot, "--plot")
+    cases = compute_load_cases(prob, x)
     if args.json:
         su = cases.unit("stress")
         print(json.dumps({"problem": prob.name, "unit": su,

@@ -7,7 +7,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from fuzzywing.io import atomic_write_json, atomic_write_text, to_jsonable
+from fuzzywing.io import atomic_write_json, atomic_write_text, prepare_output_dir, to_jsonable
 from fuzzywing.problem import load_problem
 from fuzzywing.study.options import StudyOptions
 
@@ -76,6 +76,8 @@ def run(args: argparse.Namespace) -> int:
 
     problem = load_problem(args.problem)
     opts = study_options(args, alpha=args.alpha, n_samples=args.samples)
+    if args.out is not None:
+        prepare_output_dir(args.out)
     fn = {"deterministic": optimize_deterministic, "interval": optimize_interval,
           "probabilistic": optimize_probabilistic}[args.mode]
     result = fn(problem, opts)

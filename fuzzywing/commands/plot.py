@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from fuzzywing.exceptions import DomainError, FuzzyWingError
+from fuzzywing.io import prepare_output_dir
 from fuzzywing.problem import Problem, load_problem
 from fuzzywing.structure import StructuralModel, build_model
 
@@ -154,8 +155,7 @@ def run(args: argparse.Namespace) -> int:
         raise FuzzyWingError("fuzzywing plot needs matplotlib (pip install "
                              "'fuzzywing[plot]')") from exc
     problem = load_problem(args.problem)
-    directory = Path(args.directory)
-    directory.mkdir(parents=True, exist_ok=True)
+    directory = prepare_output_dir(args.directory, "output directory")
     model = _model(problem, args.refinement)
     paths = [plot_planform(problem, model, directory / "planform.png")]
     paths += plot_modes(problem, model, args.modes, directory)

@@ -8,6 +8,7 @@ from typing import Any
 
 from fuzzywing.commands.optimize import add_study_arguments, study_options
 from fuzzywing.exceptions import FuzzyWingError
+from fuzzywing.io import prepare_output_dir
 from fuzzywing.problem import load_problem
 
 
@@ -50,6 +51,7 @@ def run(args: argparse.Namespace) -> int:
     problem = load_problem(args.problem)
     alphas = parse_alphas(args.alphas)
     opts = study_options(args)
+    prepare_output_dir(args.out)
     client = None
     executor = None
     if args.scheduler:

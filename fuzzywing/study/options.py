@@ -6,6 +6,10 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
+import optim
+import uncertainty
 from fuzzywing.exceptions import FuzzyWingError
 
 __all__ = ["StudyOptions", "StudyOptionsError"]
@@ -111,6 +115,22 @@ class StudyOptions:
             raise StudyOptionsError("option tol must be positive")
         if self.reliability is not None and not 0.0 < self.reliability < 1.0:
             raise StudyOptionsError("option reliability must lie in (0, 1)")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int | np.integer) \
+                or self.seed < 0:
+            raise StudyOptionsError(f"option seed={self.seed!r} must be a whole number >= 0 "
+                                    "(numpy's seed sequence takes no negative seeds)")
+        # the names of the lower packages' registries, checked here so that a misspelt name
+        # fails before any analysis runs, as a study option naming the choices
+        if self.propagation not in uncertainty.available_methods():
+            raise StudyOptionsError(f"option propagation={self.propagation!r} is not one of "
+                                    f"{', '.join(uncertainty.available_methods())}")
+        if self.method == "sqp":
+            from optim.qp import get_qp_solver
+
+            try:
+                get_qp_solver(self.qp_solver)
+            except optim.OptimError as exc:
+                raise StudyOptionsError(f"option qp_solver: {exc}") from None
 
     def replace(self, **changes: Any) -> StudyOptions:
         """A copy with ``changes`` (validated); unknown names are an error listing valid ones."""

@@ -34,10 +34,40 @@ def test_numpy_to_json():
     assert out == {"a": [0, 1, 2], "b": 2.5, "c": [1, None]}
 
 
-def test_written_files_are_readable_by_all(tmp_path):
-    # mkstemp makes its files 0600; a result file must be as readable as any other output
+@pytest.mark.parametrize("umask", [0o022, 0o077, 0o002])
+def test_written_files_take_the_users_umask(tmp_path, umask):
+    # mkstemp makes its files 0600; a result file gets the mode open() would give it
+    import os
     import stat
 
-    for path in (atomic_write_text(tmp_path / "a.md", "x"),
-                 atomic_write_json(tmp_path / "b.json", {"x": 1})):
-        assert stat.S_IMODE(path.stat().st_mode) == 0o644
+    old = os.umask(umask)
+    try:
+        for path in (atomic_write_text(tmp_path / "a.md", "x"),
+                     atomic_write_json(tmp_path / "b.json", {"x": 1})):
+            assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~umask
+    finally:
+        os.umask(old)
+
+
+def test_output_folder_is_checked_before_any_work(tmp_path):
+    import os
+
+    from fuzzywing.exceptions import OutputError
+    from fuzzywing.io import prepare_output_dir
+
+    assert prepare_output_dir(tmp_path / "new" / "deeper").is_dir()
+    afile = tmp_path / "file.txt"
+    afile.write_text("x")
+    with pytest.raises(OutputError, match="exists and is not a folder"):
+        prepare_output_dir(afile)
+    with pytest.raises(OutputError, match="cannot write there"):
+        prepare_output_dir(afile / "sub")
+    if os.geteuid() != 0:  # root writes anywhere
+        locked = tmp_path / "locked"
+        locked.mkdir()
+        locked.chmod(0o500)
+        try:
+            with pytest.raises(OutputError, match="cannot write there"):
+                prepare_output_dir(locked)
+        finally:
+            locked.chmod(0o700)

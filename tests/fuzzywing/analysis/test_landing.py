@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from reference_landing import reference_landing
 
 from fuzzywing.analysis.landing import landing_response, tire_deflection_energy
 from fuzzywing.exceptions import DomainError
 from fuzzywing.units import ureg
-from reference_landing import reference_landing
 
 # Table 1 (alpha, beta) = (1.25e6 lbf/ft^1.22, 1.22), Table 3 (560,360 lbf/in^1.21, 1.21), in SI
 TIRE_EX1 = (ureg.Quantity(1.25e6, "lbf/ft**1.22").to_base_units().magnitude, 1.22)
