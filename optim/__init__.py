@@ -2,7 +2,7 @@
 
 from ._minimize import METHODS, minimize
 from .exceptions import EvaluationError, InputError, OptimError, QPSolverError, UnknownNameError
-from .qp import available_qp_solvers, register_qp_solver
+from .qp import available_qp_solvers, get_qp_solver, register_qp_solver
 from .result import STATUS_MESSAGES, OptimResult
 
 __all__ = [
@@ -15,6 +15,7 @@ __all__ = [
     "QPSolverError",
     "UnknownNameError",
     "available_qp_solvers",
+    "get_qp_solver",
     "minimize",
     "register_qp_solver",
 ]

@@ -125,10 +125,8 @@ class StudyOptions:
             raise StudyOptionsError(f"option propagation={self.propagation!r} is not one of "
                                     f"{', '.join(uncertainty.available_methods())}")
         if self.method == "sqp":
-            from optim.qp import get_qp_solver
-
             try:
-                get_qp_solver(self.qp_solver)
+                optim.get_qp_solver(self.qp_solver)
             except optim.OptimError as exc:
                 raise StudyOptionsError(f"option qp_solver: {exc}") from None
 
