@@ -373,8 +373,26 @@ def _power(x: Pair, y: Pair) -> Pair:
         if p == int(p) and abs(p) < 2**53:
             return _int_power(x, int(p))
         return _real_power(x, p)
-    # general exponent: x**y = exp(y * log(x)) on x > 0
-    return _exp(_mul(y, _log(x)))
+    # general exponent: x**y = exp(y * log(x)) on x > 0. IEEE 1788's pow is defined on x > 0
+    # and on x = 0 with y > 0 (where it is 0), so a base of exactly [0, 0] gives [0, 0] over
+    # the part of y above zero, and is outside the domain only if y has no such part
+    a, b = x
+    shape = np.broadcast_shapes(np.shape(a), np.shape(c))
+    zero = np.broadcast_to((a == 0.0) & (b == 0.0), shape)
+    if not np.any(zero):
+        return _exp(_mul(y, _log(x)))
+    d_full = np.broadcast_to(d, shape)
+    if np.any(zero & ~(d_full > 0.0)):
+        k = int(np.flatnonzero(zero & ~(d_full > 0.0))[0])
+        raise IntervalDomainError(
+            f"power(x, y) with x = [0, 0] and y <= 0 is outside pow's domain (x > 0, or x = 0 "
+            f"with y > 0): element {k} has y = [{np.ravel(np.broadcast_to(c, shape))[k]}, "
+            f"{np.ravel(d_full)[k]}]")
+    ones = np.ones(shape)
+    safe = (np.where(zero, ones, np.broadcast_to(a, shape)),
+            np.where(zero, ones, np.broadcast_to(b, shape)))
+    lo, hi = _exp(_mul(y, _log(safe)))
+    return np.where(zero, 0.0, lo), np.where(zero, 0.0, hi)
 
 
 def _sum(x: Pair, axis: int | None) -> Pair:

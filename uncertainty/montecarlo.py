@@ -38,7 +38,7 @@ import pandas as pd
 from numpy.typing import ArrayLike, NDArray
 from scipy import stats
 
-from .exceptions import InputError, UnknownNameError
+from .exceptions import InputError, ModelOutputError, UnknownNameError
 from .executors import chunk_slices, default_chunk_size, run_tasks
 from .interval import Interval
 from .model import Model, _call_model
@@ -290,6 +290,21 @@ class ProbabilityEstimate:
         return float(np.sqrt(p * (1 - p) / self.n))
 
 
+def _check_finite(name: str, values: NDArray, hint: str = "") -> None:
+    """Raise :class:`ModelOutputError` naming the non-finite samples of ``values``, if any."""
+    bad = ~np.isfinite(values)
+    if bad.ndim > 1:
+        bad = bad.reshape(bad.shape[0], -1).any(axis=1)
+    if not np.any(bad):
+        return
+    idx = np.flatnonzero(bad)
+    first = ", ".join(str(int(i)) for i in idx[:5])
+    raise ModelOutputError(
+        f"output {name!r} is not finite in {idx.size} of its {bad.size} samples (first: "
+        f"{first}); the model failed there, and an estimate over the rest would not be the "
+        f"one asked for" + (f"; {hint}" if hint else ""))
+
+
 def wilson_interval(k: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
     """Wilson score interval of a binomial proportion (Wilson, *JASA* 22 (1927) 209-212)."""
     z = float(stats.norm.ppf(0.5 + confidence / 2))
@@ -370,10 +385,13 @@ class MonteCarloResult:
                 )
             output = next(iter(self.outputs))
         if output in self.outputs:
-            return self.outputs[output]
-        if output in self.inputs:
-            return self.inputs[output]
-        raise UnknownNameError("output", output, list(self.outputs) + list(self.inputs))
+            values = self.outputs[output]
+        elif output in self.inputs:
+            values = self.inputs[output]
+        else:
+            raise UnknownNameError("output", output, list(self.outputs) + list(self.inputs))
+        _check_finite(output, values)
+        return values
 
     def mean(self, output: str | None = None, confidence: float = 0.95) -> Estimate:
         """Sample mean, its standard error ``s / sqrt(n)`` and a normal-theory interval."""
@@ -426,6 +444,7 @@ class MonteCarloResult:
         *,
         method: str = "wilson",
         confidence: float = 0.95,
+        allow_nonfinite: bool = False,
     ) -> ProbabilityEstimate:
         """Probability that ``predicate`` holds, with a binomial confidence interval.
 
@@ -438,11 +457,25 @@ class MonteCarloResult:
             Interval construction.
         confidence : float
             Confidence level.
+        allow_nonfinite : bool
+            Let the predicate see outputs with NaN or inf samples. By default they are an
+            error: a comparison with NaN is False, so a failed sample would silently count as
+            one where the event does not happen.
+
+        Raises
+        ------
+        ModelOutputError
+            If an output has non-finite samples (without ``allow_nonfinite``); the message
+            gives their count and the first sample indices.
 
         """
         c = _check_confidence(confidence)
         if method not in _PROBABILITY_METHODS:
             raise UnknownNameError("probability interval method", method, _PROBABILITY_METHODS)
+        if not allow_nonfinite:
+            for name, values in self.outputs.items():
+                _check_finite(name, values, "pass allow_nonfinite=True if the predicate "
+                                            "decides for them")
         hits = np.asarray(predicate({**self.inputs, **self.outputs}))
         if hits.shape != (self.n,):
             raise InputError(

@@ -410,3 +410,27 @@ def test_arithmetic_encloses_across_the_whole_float_range(xp, yq, op):
     lo = mp(r.lo) if np.isfinite(r.lo) else -mpmath.inf
     hi = mp(r.hi) if np.isfinite(r.hi) else mpmath.inf
     assert lo <= exact <= hi
+
+
+@pytest.mark.parametrize("y,expected", [((0.1, 2.5), (0.0, 0.0)), ((-1.0, 1.0), (0.0, 0.0))])
+def test_power_of_exactly_zero_follows_ieee_1788(y, expected):
+    # IEEE 1788's pow is defined on x > 0 and on x = 0 with y > 0, where it is 0: a base of
+    # [0, 0] gives [0, 0] over the part of y above zero (it was a domain error)
+    r = Interval(0.0, 0.0) ** Interval(*y)
+    assert (float(r.lo), float(r.hi)) == expected
+
+
+def test_power_of_zero_with_no_positive_exponent_is_outside_the_domain():
+    from uncertainty import IntervalDomainError
+
+    with pytest.raises(IntervalDomainError, match="pow's domain"):
+        Interval(0.0, 0.0) ** Interval(-1.0, 0.0)
+
+
+def test_power_with_a_base_touching_zero_encloses_the_samples():
+    # x in [0, 2], y in [0.1, 2.5]: the exact range is [0, 2^2.5]; checked against a grid
+    r = Interval(0.0, 2.0) ** Interval(0.1, 2.5)
+    xs, ys = np.meshgrid(np.linspace(0.0, 2.0, 41), np.linspace(0.1, 2.5, 41))
+    vals = xs**ys
+    assert r.lo <= vals.min() and r.hi >= vals.max()
+    assert float(r.lo) == 0.0 and float(r.hi) == pytest.approx(2.0**2.5, rel=1e-12)

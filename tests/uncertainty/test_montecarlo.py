@@ -189,3 +189,26 @@ def test_draw_samples_are_the_inputs_a_run_evaluates():
             np.testing.assert_array_equal(drawn[k], run.inputs[k])
         np.testing.assert_array_equal(run.outputs["y"], drawn["a"] + drawn["b"] * drawn["c"])
         assert np.all((drawn["b"] > -2.0) & (drawn["b"] < 2.0)) and np.all(drawn["c"] == 3.0)
+
+
+def test_non_finite_outputs_are_reported_with_their_count():
+    # a model that fails (NaN) on 10 % of the samples: the estimates refuse to average them
+    # away, and say how many there are (the mean once said "interval bounds must not be NaN")
+    from uncertainty import ModelOutputError
+
+    def model(x):
+        y = x["a"].copy()
+        y[y > 0.9] = np.nan
+        return {"y": y}
+
+    res = MonteCarlo(n=200, seed=1).run(model, {"a": stats.uniform(0, 1)})
+    count = int(np.count_nonzero(np.isnan(res.outputs["y"])))
+    assert count > 0
+    for estimate in (res.mean, res.std, lambda o: res.quantile(0.5, o)):
+        with pytest.raises(ModelOutputError, match=f"not finite in {count} of its 200"):
+            estimate("y")
+    # a comparison with NaN is False: the event would be undercounted without the check
+    with pytest.raises(ModelOutputError, match="allow_nonfinite"):
+        res.probability(lambda s: s["y"] > 0.5)
+    p = res.probability(lambda s: np.isnan(s["y"]) | (s["y"] > 0.5), allow_nonfinite=True)
+    assert p.k == int(np.count_nonzero(res.inputs["a"] > 0.5))
