@@ -179,13 +179,37 @@ def _ready() -> int:
     return os.getpid()
 
 
+#: Seconds between a worker's checks that the process that started it is alive.
+PARENT_POLL = 0.5
+
+
+def _exit_with_parent(parent: int) -> None:
+    """Worker initializer: end this process when ``parent`` is gone.
+
+    A process pool's workers wait on a queue whose pipe every process of the pool holds open,
+    so a parent killed by SIGKILL (no chance to shut the pool down) would leave them blocked
+    for ever. A daemon thread polls the parent's pid: once the worker has been re-parented
+    (``os.getppid()`` changes), it exits at once.
+    """
+    import threading
+    import time
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(PARENT_POLL)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
+
+
 @contextmanager
 def process_pool(count: int) -> Iterator[concurrent.futures.ProcessPoolExecutor]:
     """``count`` spawned worker processes with single-threaded BLAS, for the block.
 
     For models of many small matrix products, whose threaded BLAS in several processes would
     oversubscribe the cores. The workers are started at once, with the thread-count variables
-    of the numeric libraries set to one for them only (this process's are restored).
+    of the numeric libraries set to one for them only (this process's are restored), and they
+    exit by themselves if this process dies without shutting them down (e.g. on SIGKILL).
 
     Raises
     ------
@@ -199,7 +223,8 @@ def process_pool(count: int) -> Iterator[concurrent.futures.ProcessPoolExecutor]
     os.environ.update(SINGLE_THREAD_ENV)
     try:
         pool = concurrent.futures.ProcessPoolExecutor(
-            int(count), mp_context=multiprocessing.get_context("spawn"))
+            int(count), mp_context=multiprocessing.get_context("spawn"),
+            initializer=_exit_with_parent, initargs=(os.getpid(),))
         # a pool starts its processes as tasks arrive while none is idle: several quick tasks
         # at once start all of them now, while the variables are set
         for f in [pool.submit(_ready) for _ in range(2 * int(count))]:

@@ -32,6 +32,61 @@ def register(sub: Any) -> None:
     p.set_defaults(func=run)
 
 
+#: Seconds to wait for a Dask scheduler to answer before the sweep gives up.
+CONNECT_TIMEOUT = 5.0
+#: Address schemes of Dask's communication layer that a scheduler address may carry.
+SCHEMES = ("tcp", "tls", "inproc", "ws", "wss", "ucx")
+
+
+def check_scheduler_address(address: str) -> str:
+    """``address`` if it reads as ``[SCHEME://]HOST:PORT``, else a :class:`FuzzyWingError`."""
+    from urllib.parse import urlsplit
+
+    text = address.strip()
+    parts = urlsplit(text if "://" in text else f"tcp://{text}")
+    try:
+        port = parts.port
+    except ValueError:
+        port = None
+    if parts.scheme not in SCHEMES or not parts.hostname or port is None or parts.path:
+        raise FuzzyWingError(f"--scheduler {address!r}: expected [SCHEME://]HOST:PORT, e.g. "
+                             f"tcp://127.0.0.1:8786 (schemes: {', '.join(SCHEMES)})")
+    return text
+
+
+def connect(address: str) -> Any:
+    """A Dask ``Client`` of the scheduler at ``address``, or a one-line error within seconds."""
+    try:
+        from distributed import Client
+    except ImportError as exc:  # pragma: no cover - the extra is part of [all]
+        raise FuzzyWingError("--scheduler needs the 'distributed' extra: "
+                             "pip install 'fuzzywing[distributed]'") from exc
+    import threading
+
+    address = check_scheduler_address(address)
+    box: dict[str, Any] = {}
+
+    def attempt() -> None:
+        try:
+            box["client"] = Client(address, timeout=CONNECT_TIMEOUT)
+        except BaseException as exc:  # handed to the caller below
+            box["error"] = exc
+
+    # Client's own timeout covers the connection, not a peer that accepts it and then never
+    # speaks Dask's protocol: the attempt runs in a daemon thread with a deadline of its own
+    thread = threading.Thread(target=attempt, name="dask-connect", daemon=True)
+    thread.start()
+    thread.join(CONNECT_TIMEOUT + 1.0)
+    if "client" in box:
+        return box["client"]
+    exc = box.get("error")
+    if exc is not None and not isinstance(exc, OSError | TimeoutError):
+        raise exc
+    reason = "no answer" if exc is None else (str(exc).splitlines()[0] or type(exc).__name__)
+    raise FuzzyWingError(f"--scheduler {address}: no Dask scheduler answered within "
+                         f"{CONNECT_TIMEOUT:g} s ({reason})")
+
+
 def parse_alphas(text: str) -> list[float]:
     """``"0,0.5,1"`` -> [0.0, 0.5, 1.0], with a clear error for bad items."""
     out = []
@@ -55,12 +110,7 @@ def run(args: argparse.Namespace) -> int:
     client = None
     executor = None
     if args.scheduler:
-        try:
-            from distributed import Client
-        except ImportError as exc:  # pragma: no cover - the extra is part of [all]
-            raise FuzzyWingError("--scheduler needs the 'distributed' extra: "
-                                 "pip install 'fuzzywing[distributed]'") from exc
-        client = Client(args.scheduler)
+        client = connect(args.scheduler)
         executor = client.get_executor()
     try:
         result = run_sweep(problem, alphas, opts, out=args.out, resume=args.resume,

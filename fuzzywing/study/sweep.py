@@ -2,9 +2,14 @@
 
 Each level is an independent interval study started from the initial design, so the results do
 not depend on the order the levels run in, on how many workers run them, or on an interruption:
-a level's result is written (atomically) to ``DIR/level_<alpha>.json`` as soon as it is done, and
-``resume=True`` loads the levels already on disk instead of recomputing them, after checking that
-they were made with the same problem data and options (``DIR/manifest.json``).
+a level's result is written (atomically) to ``DIR/level_<alpha>.json`` as soon as it is done
+(``<alpha>`` the shortest decimal that reads back as the same float, so distinct levels never
+share a file), with the fingerprint of the problem data, the options and the code version it
+was made with. A folder that holds a sweep is refused unless ``resume=True``; then the run must
+have the fingerprint of the folder's manifest (``DIR/manifest.json``), and it loads the levels
+whose files carry that fingerprint. A level file that cannot be read (truncated, empty, from
+another run) is reported and recomputed, and an unreadable manifest is reported and rebuilt
+from the run's own data; nothing already computed is lost.
 
 With an ``executor`` (any :class:`concurrent.futures.Executor`, e.g. a Dask client's
 ``get_executor()``) the levels run in parallel; each task receives the problem, pickled by
@@ -40,16 +45,77 @@ log = logging.getLogger(__name__)
 
 
 def level_path(out: Path, alpha: float) -> Path:
-    """File of one level's result."""
-    return out / f"level_{alpha:.4f}.json"
+    """File of one level's result: ``level_<repr(alpha)>.json``.
+
+    ``repr`` of a float is the shortest decimal that reads back as the same float, so two
+    distinct levels (1 and 0.99999, which a fixed 4-decimal name merged) never share a file.
+    """
+    return out / f"level_{float(alpha)!r}.json"
 
 
 def _fingerprint(problem: Problem, options: StudyOptions) -> str:
+    """Hash of everything that changes a level's result.
+
+    The problem file's text, the study options (but alpha, set per level, and the worker
+    count, which changes only the speed) and the package version.
+    """
     data = problem.text.encode("utf-8")
-    # alpha varies by level; the worker count changes the speed, not the results
     opts = {k: v for k, v in options.to_dict().items() if k not in ("alpha", "workers")}
-    return hashlib.sha256(data + json.dumps(opts, sort_keys=True,
-                                            default=str).encode()).hexdigest()[:16]
+    blob = json.dumps({"options": opts, "version": __version__}, sort_keys=True, default=str)
+    return hashlib.sha256(data + blob.encode()).hexdigest()[:16]
+
+
+def _read_json(path: Path) -> dict[str, Any] | None:
+    """The JSON object in ``path``, or None (with a warning) if it cannot be read."""
+    try:
+        obj = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        log.warning("%s cannot be read (%s); it is recomputed", path, exc)
+        return None
+    if not isinstance(obj, dict):
+        log.warning("%s does not hold a JSON object; it is recomputed", path)
+        return None
+    return obj
+
+
+def _previous_levels(folder: Path, levels: Sequence[float], fingerprint: str,
+                     resume: bool) -> dict[float, dict[str, Any]]:
+    """Check ``folder`` against this run; the levels on disk that it may keep.
+
+    Raises
+    ------
+    FuzzyWingError
+        If the folder holds a sweep and ``resume`` is False, or the sweep on disk was made with
+        other data, options or code than this run.
+
+    """
+    manifest = folder / "manifest.json"
+    held = manifest.exists() or any(folder.glob("level_*.json"))
+    if not held:
+        return {}
+    if not resume:
+        raise FuzzyWingError(f"{folder} holds the results of a sweep already; pass --resume "
+                             f"(resume=True) to continue it, or choose another folder")
+    if manifest.exists():
+        old = _read_json(manifest)
+        if old is not None and old.get("fingerprint") != fingerprint:
+            raise FuzzyWingError(f"{folder}: cannot resume: the problem data, options or "
+                                 f"version differ from those of the sweep on disk (manifest "
+                                 f"options: {old.get('options')})")
+    done: dict[float, dict[str, Any]] = {}
+    for a in levels:
+        path = level_path(folder, a)
+        if not path.exists():
+            continue
+        summary = _read_json(path)
+        if summary is None:
+            continue
+        if summary.get("fingerprint") != fingerprint:
+            log.warning("%s was made by another run (fingerprint %s, this run %s); it is "
+                        "recomputed", path, summary.get("fingerprint"), fingerprint)
+            continue
+        done[a] = summary
+    return done
 
 
 def _level_task(problem: Problem, options: dict[str, Any], workers: Workers | None = None
@@ -119,7 +185,9 @@ def run_sweep(problem: Problem, alphas: Sequence[float], options: StudyOptions |
     out : path, optional
         Folder of the per-level results, the manifest and the summary table.
     resume : bool
-        Load levels already in ``out`` (made with the same data and options).
+        Continue the sweep in ``out``: keep its levels made with the same data, options and
+        version (recompute those that cannot be read). Without it a folder holding a sweep is
+        an error.
     executor : Executor, optional
         Runs the levels in parallel.
     progress : bool
@@ -138,25 +206,17 @@ def run_sweep(problem: Problem, alphas: Sequence[float], options: StudyOptions |
     fingerprint = _fingerprint(problem, opts)
     done: dict[float, dict[str, Any]] = {}
     if folder is not None:
-        manifest = folder / "manifest.json"
-        if resume and manifest.exists():
-            old = json.loads(manifest.read_text())
-            if old.get("fingerprint") != fingerprint:
-                raise FuzzyWingError(f"{folder}: cannot resume: the problem data or options "
-                                     f"differ from those of the run on disk")
-            for a in levels:
-                p = level_path(folder, a)
-                if p.exists():
-                    done[a] = json.loads(p.read_text())
-        elif not resume and any(folder.glob("level_*.json")):
-            log.warning("%s holds results of an earlier sweep; they are overwritten", folder)
-        atomic_write_json(manifest, {"problem": problem.name, "source": problem.source,
-                                     "fingerprint": fingerprint, "alphas": levels,
-                                     "options": opts.to_dict(), "version": __version__})
+        folder.mkdir(parents=True, exist_ok=True)
+        done = _previous_levels(folder, levels, fingerprint, resume)
+        atomic_write_json(folder / "manifest.json",
+                          {"problem": problem.name, "source": problem.source,
+                           "fingerprint": fingerprint, "alphas": levels,
+                           "options": opts.to_dict(), "version": __version__})
     todo = [a for a in levels if a not in done]
     computed: list[float] = []
 
     def store(a: float, summary: dict[str, Any]) -> None:
+        summary = {**summary, "alpha": a, "fingerprint": fingerprint}
         done[a] = summary
         computed.append(a)
         if folder is not None:

@@ -38,7 +38,7 @@ def test_alpha_sweep_script(tmp_path):
     proc = _run("scripts/alpha_sweep.py", "example1", "--alphas", "1", "--out", str(tmp_path),
                 "--uncertain", "none", "--recheck-samples", "200", "--no-progress")
     assert proc.returncode == 0, proc.stderr[-3000:]
-    assert (tmp_path / "level_1.0000.json").exists()
+    assert (tmp_path / "level_1.0.json").exists()
 
 
 def test_bench_lists_groups():

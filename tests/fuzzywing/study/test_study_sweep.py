@@ -1,6 +1,7 @@
 """The alpha sweep: resumable after a kill with identical results; alpha = 1 is deterministic."""
 
 import json
+import shutil
 
 import numpy as np
 import pytest
@@ -39,7 +40,7 @@ def test_killed_sweep_resumes_to_the_same_results(example1, full, tmp_path):
     for a, b in zip(full.levels, resumed.levels, strict=True):
         assert a["x"] == b["x"]
         assert a["flutter_mach"] == b["flutter_mach"]
-    assert (tmp_path / "sweep.csv").exists() and (tmp_path / "level_0.5000.csv").exists()
+    assert (tmp_path / "sweep.csv").exists() and (tmp_path / "level_0.5.csv").exists()
 
 
 def test_resume_refuses_other_options(example1, full, tmp_path):
@@ -110,3 +111,112 @@ def test_dask_levels_use_the_loaded_problem_after_its_file_is_gone(full, tmp_pat
     serial = dict(zip(full.alphas, full.levels, strict=True))
     for a, lv in zip(par.alphas, par.levels, strict=True):
         assert lv["x"] == serial[a]["x"]
+
+
+def test_a_folder_holding_a_sweep_is_refused_without_resume(example1, full, tmp_path):
+    # two runs with other options into one folder once mixed their results: the manifest said
+    # maxiter 5, the levels 30, and --resume loaded them as done
+    shutil.copytree(full.out, tmp_path, dirs_exist_ok=True)
+    with pytest.raises(FuzzyWingError, match="holds the results of a sweep already"):
+        run_sweep(example1, (1.0,), OPTS.replace(maxiter=5), out=tmp_path, progress=False)
+    with pytest.raises(FuzzyWingError, match="holds the results of a sweep already"):
+        run_sweep(example1, (1.0,), OPTS, out=tmp_path, progress=False)
+
+
+def test_distinct_levels_never_share_a_file(tmp_path):
+    # a 4-decimal name gave 1 and 0.99999 the same file
+    names = {level_path(tmp_path, a).name for a in (1.0, 0.99999, 0.999999, 1e-5, 0.0, 0.5)}
+    assert len(names) == 6
+    assert level_path(tmp_path, 0.5).name == "level_0.5.json"
+
+
+@pytest.mark.parametrize("damage", ["truncated", "empty", "other_run", "not_an_object"])
+def test_a_damaged_level_file_is_recomputed_and_nothing_else_is_lost(example1, full, tmp_path,
+                                                                    damage, caplog):
+    shutil.copytree(full.out, tmp_path, dirs_exist_ok=True)
+    bad = level_path(tmp_path, ALPHAS[1])
+    good = level_path(tmp_path, ALPHAS[0])
+    text = bad.read_text()
+    bad.write_text({"truncated": text[: len(text) // 2], "empty": "",
+                    "other_run": text.replace('"fingerprint": "', '"fingerprint": "0'),
+                    "not_an_object": "[1, 2]"}[damage])
+    before = good.read_text()
+    with caplog.at_level("WARNING", logger="fuzzywing.study.sweep"):
+        again = run_sweep(example1, ALPHAS, OPTS, out=tmp_path, resume=True, progress=False)
+    assert again.computed == (ALPHAS[1],)
+    assert bad.name in caplog.text
+    assert good.read_text() == before  # the sound levels are kept as they were
+    assert again.levels[1]["x"] == full.levels[1]["x"]
+
+
+def test_an_unreadable_manifest_is_rebuilt(example1, full, tmp_path, caplog):
+    shutil.copytree(full.out, tmp_path, dirs_exist_ok=True)
+    (tmp_path / "manifest.json").write_text('{"fingerprint": ')
+    with caplog.at_level("WARNING", logger="fuzzywing.study.sweep"):
+        again = run_sweep(example1, ALPHAS, OPTS, out=tmp_path, resume=True, progress=False)
+    assert again.computed == ()  # the levels carry their own fingerprint: kept
+    assert "manifest.json" in caplog.text
+    assert json.loads((tmp_path / "manifest.json").read_text())["alphas"] == list(ALPHAS)
+
+
+def _children(pid):
+    """Pids of the live processes whose parent is ``pid`` (from /proc)."""
+    import os
+    from pathlib import Path
+
+    out = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid and fields[0] != "Z":
+            out.append(int(stat.parent.name))
+    return [p for p in out if p != os.getpid()]
+
+
+def _alive(pid):
+    import os
+
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    from pathlib import Path
+
+    try:  # a zombie has exited, only its entry is left
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+@pytest.mark.skipif(not __import__("pathlib").Path("/proc/self/stat").exists(),
+                    reason="reads the process table from /proc")
+def test_a_killed_sweep_with_workers_leaves_no_process_and_resumes(tmp_path):
+    # SIGKILL gives the parent no chance to shut its pool down; the workers once stayed
+    # blocked on their queue for ever
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    args = [sys.executable, "-m", "fuzzywing", "sweep", "example1", "--alphas", "0,1",
+            "--out", str(tmp_path), "--workers", "2", "--uncertain", "none", "--maxiter", "30",
+            "--recheck-samples", "200", "--no-progress"]
+    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    workers = []
+    while time.monotonic() < deadline and len(workers) < 2 and proc.poll() is None:
+        time.sleep(0.2)
+        workers = _children(proc.pid)
+    assert proc.poll() is None and len(workers) >= 2, "the sweep's workers did not start"
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=30)
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline and any(_alive(p) for p in workers):
+        time.sleep(0.2)
+    assert not any(_alive(p) for p in workers), "worker processes outlived their parent"
+    done = subprocess.run(args + ["--resume"], capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    for a in (0.0, 1.0):
+        assert level_path(tmp_path, a).exists()
