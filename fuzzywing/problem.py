@@ -7,6 +7,12 @@ uncertainty in ``[uncertainty]``; the paper's printed results in ``[paper]``. Th
 every key against :mod:`fuzzywing.schema`, converts every quantity once to SI and returns frozen
 dataclasses. Every problem is reported as :class:`~fuzzywing.exceptions.ProblemFileError` naming
 the file, the key path, what was expected and what was found.
+
+Beyond each key's dimension and range, the loader checks what the structural model declares
+(:data:`fuzzywing.structure.DECLARATIONS`: the dimension of each design variable, the number of
+modes the model has) and the resource limits of :mod:`fuzzywing.schema` (file size, nesting
+depth, mode and element counts, the FE mesh's DOFs, the taxiing run's time steps), so that a
+mistyped number is refused before anything is computed or allocated.
 """
 
 from __future__ import annotations
@@ -30,6 +36,13 @@ from fuzzywing.exceptions import ProblemFileError
 from fuzzywing.schema import (
     DISTRIBUTION_KINDS,
     FUZZY_KINDS,
+    MAX_DOFS,
+    MAX_FILE_BYTES,
+    MAX_NESTING,
+    MAX_TAXI_STEPS,
+    MIN_TAXI_STEPS,
+    MODE_OPTIONS,
+    PAPER_RESPONSES,
     RUNWAY_OPTIONS,
     TIRE,
     UNCERTAINTY_KEYS,
@@ -38,8 +51,9 @@ from fuzzywing.schema import (
     known_models,
     model_schema,
     option_error,
+    range_error,
 )
-from fuzzywing.units import parse_quantity, to_si, ureg
+from fuzzywing.units import from_si, parse_quantity, to_si, ureg
 
 __all__ = [
     "DesignSpace",
@@ -286,13 +300,74 @@ def problem_from_text(text: str, source: str = "<text>") -> Problem:
     Raises
     ------
     ProblemFileError
-        If the text is not valid TOML or does not validate.
+        If the text is longer than :data:`~fuzzywing.schema.MAX_FILE_BYTES`, is not valid TOML,
+        nests tables or arrays deeper than :data:`~fuzzywing.schema.MAX_NESTING`, or does not
+        validate.
     """
+    if not isinstance(text, str):
+        raise ProblemFileError(f"expected the text of a problem file, found "
+                               f"{type(text).__name__}", path=source)
+    if len(text) > MAX_FILE_BYTES:
+        raise ProblemFileError(f"{len(text):,} characters: more than the {MAX_FILE_BYTES:,} a "
+                               f"problem file may hold (MAX_FILE_BYTES)", path=source)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ProblemFileError(f"malformed TOML: {exc}", path=source) from exc
+    except RecursionError:
+        # tomllib parses nested arrays and inline tables recursively: a file nested some
+        # hundreds deep exhausts the interpreter's recursion limit before any check can run
+        raise ProblemFileError(f"tables or arrays nested too deep to parse; at most "
+                               f"{MAX_NESTING} levels are allowed (MAX_NESTING)",
+                               path=source) from None
+    deep = _too_deep(data)
+    if deep is not None:
+        raise ProblemFileError(f"tables or arrays nested more than {MAX_NESTING} levels deep "
+                               f"(MAX_NESTING)", path=source, key=deep)
     return dataclasses.replace(_Loader(data, source).problem(), text=text)
+
+
+def _too_deep(data: Mapping[str, Any]) -> str | None:
+    """The key path of the first value nested deeper than ``MAX_NESTING``, or None.
+
+    Iterative (an explicit stack), so that checking a deep document does not itself recurse.
+    The path names the first few levels only (then ``...``): enough to find the value.
+    """
+    shown = 4  # levels of the key path spelled out in the message
+    stack: list[tuple[Any, int, str]] = [(data, 0, "")]
+    while stack:
+        obj, depth, path = stack.pop()
+        if depth > MAX_NESTING:
+            return path
+        if isinstance(obj, (dict, list)):
+            items = obj.items() if isinstance(obj, dict) else enumerate(obj)
+            for k, v in items:
+                if depth >= shown:
+                    sub = path if path.endswith("...") else f"{path}..."
+                elif isinstance(obj, dict):
+                    sub = f"{path}.{k}" if path else str(k)
+                else:
+                    sub = f"{path}[{k}]"
+                stack.append((v, depth + 1, sub))
+    return None
+
+
+def _decode(raw: bytes, source: str) -> str:
+    """The UTF-8 text of a file's bytes (a leading byte-order mark dropped).
+
+    Raises
+    ------
+    ProblemFileError
+        Naming the line and column of the first byte that is not UTF-8.
+    """
+    try:
+        return raw.decode("utf-8").removeprefix("\ufeff")
+    except UnicodeDecodeError as exc:
+        line = raw.count(b"\n", 0, exc.start) + 1
+        column = exc.start - (raw.rfind(b"\n", 0, exc.start) + 1) + 1
+        raise ProblemFileError(f"not a UTF-8 text file: byte 0x{raw[exc.start]:02x} at line "
+                               f"{line}, column {column} is not UTF-8 ({exc.reason}); save the "
+                               f"file as UTF-8", path=source) from None
 
 
 def load_problem(name_or_path: str | Path) -> Problem:
@@ -315,10 +390,16 @@ def load_problem(name_or_path: str | Path) -> Problem:
                 f"no such problem file or built-in problem (built-in: {', '.join(sorted(builtin))})"
                 + hint, path=text_name)
     try:
-        text = Path(path).read_bytes().decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise ProblemFileError(f"not a UTF-8 text file: {exc}", path=str(path)) from exc
-    return problem_from_text(text, str(path))
+        size = Path(path).stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise ProblemFileError(f"{size:,} bytes: more than the {MAX_FILE_BYTES:,} a problem "
+                                   f"file may hold (MAX_FILE_BYTES); is it a problem file?",
+                                   path=str(path))
+        raw = Path(path).read_bytes()
+    except OSError as exc:
+        raise ProblemFileError(f"cannot read the file: {exc.strerror or exc}",
+                               path=str(path)) from exc
+    return problem_from_text(_decode(raw, str(path)), str(path))
 
 
 def _suggest(name: str, choices: Any) -> str:
@@ -332,6 +413,8 @@ class _Loader:
     def __init__(self, data: dict[str, Any], path: str) -> None:
         self.data = data
         self.path = path
+        #: The spec of every quantity read, by dotted key (for the checks of its uncertainty).
+        self.specs: dict[str, QuantitySpec] = {}
 
     def error(self, key: str | None, message: str) -> ProblemFileError:
         return ProblemFileError(message, path=self.path, key=key)
@@ -369,11 +452,10 @@ class _Loader:
             want = (ureg.newton / ureg.meter**beta).dimensionality
             dim_text = f"[force] / [length] ** {beta:g}"
         else:
-            want = ureg.Quantity(1.0, "").dimensionality if dim == "dimensionless" else \
-                ureg.get_dimensionality(dim)
+            want = _dimensionality(dim)
             dim_text = dim
         if q.dimensionality != want:
-            found = str(q.dimensionality) if q.dimensionality else "dimensionless"
+            found = _dim_text(q)
             raise self.error(key, f"expected a quantity of dimension {dim_text} (e.g. "
                                   f"{spec.example!r}), found {text!r} of dimension {found}")
         try:
@@ -382,12 +464,9 @@ class _Loader:
             raise self.error(key, f"cannot convert {text!r} to SI: {exc}") from exc
         if not math.isfinite(value):
             raise self.error(key, f"expected a finite value, found {text!r}")
-        if spec.positive and value <= 0:
-            raise self.error(key, f"expected a positive value, found {text!r}")
-        if spec.nonnegative and value < 0:
-            raise self.error(key, f"expected a non-negative value, found {text!r}")
-        if spec.upper is not None and value > spec.upper:
-            raise self.error(key, f"expected a value <= {spec.upper:g}, found {text!r}")
+        problem = range_error(value, spec, _si_unit(q))
+        if problem is not None:
+            raise self.error(key, f"{problem}, found {text!r}")
         unit = f"{q.units:~}" if str(q.units) != "dimensionless" else ""
         return value, unit
 
@@ -402,6 +481,7 @@ class _Loader:
                                           f"{spec.example!r})")
                 continue
             text = table[name]
+            self.specs[key] = spec
             if spec.array:
                 if not isinstance(text, list) or not text:
                     raise self.error(key, f"expected a non-empty list of quantities such as "
@@ -444,9 +524,11 @@ class _Loader:
 
         options = self.options(d.get("options", {}), oschema, qschema["options.runway"],
                                raw_values)
-        design = self.design(d.get("design", None))
+        self._check_model_size(model, options, raw_values)
+        design = self.design(d.get("design", None), model, raw_values)
         reliability, params = self.uncertainty(d.get("uncertainty", {}), raw_values)
-        paper = self.paper(d.get("paper", {}))
+        self._check_taxi_steps(params)
+        paper = self.paper(d.get("paper", {}), design)
         return Problem(
             name=str(head["name"]), title=str(head.get("title", head["name"])), model=model,
             source=self.path, params=MappingProxyType(params), design=design,
@@ -491,18 +573,111 @@ class _Loader:
         except DomainError as exc:
             raise self.error(f"options.{exc.quantity}", str(exc)) from exc
 
+    def _check_model_size(self, model: str, options: Mapping[str, Any],
+                          values: Mapping[str, tuple[Any, str, Any]]) -> None:
+        """Refuse a model larger than ``MAX_DOFS`` and mode counts above the model's DOFs.
+
+        The model's size comes from its declarations (:func:`fuzzywing.structure.declarations`);
+        a model that declares nothing is left to fail, if it must, when it is built.
+        """
+        from fuzzywing.structure import declarations
+
+        decl = declarations(model)
+        if decl is None:
+            return
+        si = {k: v[0] for k, v in values.items()}
+        dofs = int(decl.free_dofs(options, si))
+        size_key = str(getattr(decl, "SIZE_OPTION", ""))
+        size = f" ({size_key} = {options[size_key]!r})" if size_key in options else ""
+        if dofs > MAX_DOFS:
+            raise self.error(f"options.{size_key}" if size else "options",
+                             f"the {model} model would have {dofs:,} free DOFs{size}, more than "
+                             f"the limit of {MAX_DOFS:,} (MAX_DOFS); use a coarser level or "
+                             f"fewer stations")
+        for name in MODE_OPTIONS:
+            if name in options and int(options[name]) > dofs:
+                raise self.error(f"options.{name}",
+                                 f"expected at most {dofs} modes, the free DOFs of this {model} "
+                                 f"model{size}; found {options[name]!r}")
+
+    def _check_taxi_steps(self, params: Mapping[str, Parameter]) -> None:
+        """Refuse a taxiing time step that makes too many or too few steps of the run.
+
+        The run lasts ``taxi.duration`` when given; else the default of
+        :func:`fuzzywing.analysis.taxiing.default_taxi_duration`, both gears over the runway
+        feature plus a settling time that depends on the design (at most its cap, at least
+        zero), which bounds the run from both sides. The most steps are counted at the ends
+        of the alpha = 0 supports that lengthen the run and shorten the step.
+        """
+        if "taxi.time_step" not in params:
+            return
+
+        def ends(key: str) -> tuple[float, float]:
+            p = params[key]
+            return (p.fuzzy.lower, p.fuzzy.upper) if p.fuzzy is not None else \
+                (float(p.value), float(p.value))
+
+        step = float(params["taxi.time_step"].value)
+        step_min = ends("taxi.time_step")[0]
+        if "taxi.duration" in params:
+            key = "taxi.duration"
+            shortest, longest = float(params[key].value), ends(key)[1]
+            run = f"taxi.duration = {params[key].text!r}"
+        else:
+            needed = ("taxi.speed", "taxi.gear_distance", "options.runway.bump_length")
+            if not all(k in params for k in needed):
+                return  # reported as missing keys
+            from fuzzywing.analysis.taxiing import MAX_SETTLE, default_taxi_duration
+
+            key = "taxi.time_step"
+            speed, dist, length = (float(params[k].value) for k in needed)
+            shortest = (dist + length) / speed
+            # the settling time is the design's (the slowest mode on the tires): 0 gives its cap
+            longest = float(default_taxi_duration(ends("taxi.speed")[0],
+                                                  ends("taxi.gear_distance")[1],
+                                                  ends("options.runway.bump_length")[1], 0.0))
+            texts = [repr(params[k].text) for k in needed]
+            run = (f"the default run, both gears over the runway bump ((taxi.gear_distance "
+                   f"{texts[1]} + options.runway.bump_length {texts[2]}) / taxi.speed "
+                   f"{texts[0]} = {shortest:.4g} s) plus up to {MAX_SETTLE:g} s of settling,")
+        most = longest / step_min
+        if most > MAX_TAXI_STEPS:
+            raise self.error(key, f"taxi.time_step = {params['taxi.time_step'].text!r} over "
+                                  f"{run} needs up to {most:.3g} time steps, more than the limit "
+                                  f"of {MAX_TAXI_STEPS:,} (MAX_TAXI_STEPS); expected a time "
+                                  f"step of at least {longest / MAX_TAXI_STEPS:.3g} s")
+        fewest = shortest / step
+        if fewest < MIN_TAXI_STEPS:
+            raise self.error(key, f"taxi.time_step = {params['taxi.time_step'].text!r} over "
+                                  f"{run} makes only {fewest:.3g} time steps, fewer than the "
+                                  f"{MIN_TAXI_STEPS} that resolve the runway (MIN_TAXI_STEPS); "
+                                  f"expected a time step of at most "
+                                  f"{shortest / MIN_TAXI_STEPS:.3g} s")
+
     def _check_option(self, key: str, value: Any, spec: OptionSpec) -> None:
         message = option_error(value, spec)
         if message is not None:
             raise self.error(key, message)
 
-    def design(self, table: Any) -> DesignSpace:
+    def design(self, table: Any, model: str,
+               values: Mapping[str, tuple[Any, str, Any]]) -> DesignSpace:
+        """The design variables, each value checked against the dimension its model declares.
+
+        Without a declaration (a model registered without one) the values of a variable need
+        only share the dimension of its ``initial``.
+        """
         if table is None:
             raise self.error("design", "missing required section (one [design.<name>] table per "
                                        "design variable)")
         table = self._table(table, "design")
         if not table:
             raise self.error("design", "expected at least one design variable")
+        from fuzzywing.structure import declarations
+
+        decl = declarations(model)
+        si = {k: v[0] for k, v in values.items()}
+        declared: dict[str, str] = {} if decl is None else \
+            dict(decl.design_dimensions(tuple(table), si))
         variables = []
         for name, entry in table.items():
             where = f"design.{name}"
@@ -513,11 +688,17 @@ class _Loader:
                     raise self.error(f"{where}.{k}", "missing required key")
             q0 = self._design_q(f"{where}.initial", entry["initial"])
             dim = q0.dimensionality
+            if name in declared:
+                dim = _dimensionality(declared[name])
             vals = {}
             for k in ("initial", "lower", "upper", "tolerance"):
                 if k not in entry:
                     continue
                 q = self._design_q(f"{where}.{k}", entry[k])
+                if q.dimensionality != dim and name in declared:
+                    raise self.error(f"{where}.{k}", f"expected a quantity of dimension "
+                                     f"{declared[name]} (the {model} model declares {name} so), "
+                                     f"found {entry[k]!r} of dimension {_dim_text(q)}")
                 if q.dimensionality != dim:
                     raise self.error(f"{where}.{k}", f"expected the dimension of 'initial' "
                                      f"({dim}), found {entry[k]!r} ({q.dimensionality})")
@@ -537,10 +718,20 @@ class _Loader:
             if tol < 0:
                 raise self.error(f"{where}.tolerance", f"expected a non-negative tolerance, "
                                                         f"found {entry['tolerance']!r}")
+            if tol >= vals["lower"]:
+                # the interval study evaluates every design x in [lower, upper] over
+                # [x - tolerance, x + tolerance]: a size must stay positive there
+                raise self.error(f"{where}.tolerance", f"expected a tolerance smaller than the "
+                                 f"lower bound {entry['lower']!r} (a design at the bound minus "
+                                 f"its tolerance must stay positive), found {entry['tolerance']!r}")
             variables.append(DesignVariable(
                 name=name, symbol=str(entry.get("symbol", name)),
                 description=str(entry.get("description", "")), initial=vals["initial"],
                 lower=vals["lower"], upper=vals["upper"], tolerance=tol, unit=f"{q0.units:~}"))
+        if decl is not None:
+            message = decl.design_names_error(tuple(table), si)
+            if message is not None:
+                raise self.error("design", message)
         return DesignSpace(tuple(variables))
 
     def _design_q(self, key: str, text: Any) -> pint.Quantity:
@@ -575,46 +766,108 @@ class _Loader:
         params: dict[str, Parameter] = {}
         for key, (value, unit, text) in raw_values.items():
             if isinstance(value, np.ndarray):
+                if key in per:
+                    raise self.error(f"uncertainty.quantities.{key}",
+                                     "a list of quantities carries no uncertainty")
                 params[key] = Parameter(key, value, unit, text)
                 continue
-            entry = self._table(per.get(key, {}), f"uncertainty.quantities.{key}")
-            self._check_keys(entry, ("fuzzy", "distribution"), f"uncertainty.quantities.{key}")
-            fz = self.fuzzy(f"uncertainty.quantities.{key}.fuzzy",
-                            entry.get("fuzzy", default_f), value)
-            ds = self.distribution(f"uncertainty.quantities.{key}.distribution",
-                                   entry.get("distribution", default_d), value)
+            where = f"uncertainty.quantities.{key}"
+            entry = self._table(per.get(key, {}), where)
+            self._check_keys(entry, ("fuzzy", "distribution"), where)
+            quantity = _Datum(key, value, unit, text, self.specs[key])
+            fz = self.fuzzy(f"{where}.fuzzy" if "fuzzy" in entry else "uncertainty.default_fuzzy",
+                            entry.get("fuzzy", default_f), quantity)
+            ds = self.distribution(f"{where}.distribution" if "distribution" in entry else
+                                   "uncertainty.default_distribution",
+                                   entry.get("distribution", default_d), quantity)
             params[key] = Parameter(key, value, unit, text, fz, ds)
         return float(reliability), params
 
-    def fuzzy(self, key: str, spec: Any, nominal: float) -> FuzzySpec:
+    def _number(self, key: str, value: Any, what: str) -> float:
+        """``value`` as a finite non-negative float, or an error naming ``key``."""
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+                not math.isfinite(value) or value < 0:
+            raise self.error(key, f"expected {what} (a finite number >= 0), found {value!r}")
+        return float(value)
+
+    def fuzzy(self, key: str, spec: Any, q: _Datum) -> FuzzySpec:
+        """The fuzzy number of ``spec`` about the quantity ``q``, its support within range.
+
+        ``key`` is the table the spread comes from (the quantity's own or the default).
+        """
         spec = self._table(spec, key)
         self._check_keys(spec, ("kind", "relative", "absolute", "core_relative"), key)
         kind = spec.get("kind", "triangular")
         if kind not in FUZZY_KINDS:
             raise self.error(f"{key}.kind", f"expected one of {', '.join(FUZZY_KINDS)}, "
                                             f"found {kind!r}{_suggest(str(kind), FUZZY_KINDS)}")
+        if "absolute" in spec and "relative" in spec:
+            raise self.error(key, "expected one spread, 'relative' or 'absolute', found both")
+        if "core_relative" in spec and kind != "trapezoidal":
+            raise self.error(f"{key}.core_relative", f"only a trapezoidal fuzzy number has a "
+                                                     f"core width; found kind = {kind!r}")
         if "absolute" in spec:
-            try:
-                half = to_si(parse_quantity(str(spec["absolute"])))
-            except ValueError as exc:
-                raise self.error(f"{key}.absolute", str(exc)) from exc
+            half = self._absolute_spread(f"{key}.absolute", spec["absolute"], q)
+            given = f"absolute = {spec['absolute']!r}"
         else:
-            rel = spec.get("relative", 0.0)
-            if isinstance(rel, bool) or not isinstance(rel, (int, float)):
-                raise self.error(f"{key}.relative", f"expected a number, found {rel!r}")
-            half = abs(nominal) * float(rel)
-        if not math.isfinite(half) or half < 0:
-            raise self.error(key, f"expected a finite non-negative spread, found {half!r}")
+            rel = self._number(f"{key}.relative", spec.get("relative", 0.0),
+                               "a relative spread")
+            half = abs(q.value) * rel
+            given = f"relative = {spec.get('relative', 0.0)!r}"
+        if not math.isfinite(half):
+            raise self.error(key, f"expected a finite spread, found {given}")
         core = 0.0
         if kind == "trapezoidal":
-            core = abs(nominal) * float(spec.get("core_relative", 0.0))
+            core = abs(q.value) * self._number(f"{key}.core_relative",
+                                               spec.get("core_relative", 0.0),
+                                               "a relative core half-width")
             if core > half:
-                raise self.error(f"{key}.core_relative", "core wider than support")
+                raise self.error(f"{key}.core_relative",
+                                 f"expected a core no wider than the support ({given}), found "
+                                 f"core_relative = {spec['core_relative']!r}")
         elif kind == "interval":
             core = half
-        return FuzzySpec(kind, nominal - half, nominal - core, nominal + core, nominal + half)
+        self._check_support(key, q, q.value - half, q.value + half,
+                            f"the fuzzy number's support at alpha = 0 ({given})")
+        return FuzzySpec(kind, q.value - half, q.value - core, q.value + core, q.value + half)
 
-    def distribution(self, key: str, spec: Any, nominal: float) -> DistributionSpec:
+    def _absolute_spread(self, key: str, text: Any, q: _Datum) -> float:
+        """An absolute half-width [SI], of the dimension of the quantity it spreads."""
+        if isinstance(text, bool) or not isinstance(text, (str, int, float)):
+            raise self.error(key, f"expected a quantity of the dimension of {q.key}, found "
+                                  f"{text!r}")
+        try:
+            spread = parse_quantity(str(text))
+        except ValueError as exc:
+            raise self.error(key, str(exc)) from exc
+        want = parse_quantity(str(q.text)).dimensionality
+        if spread.dimensionality != want:
+            raise self.error(key, f"expected a spread of the dimension of {q.key}, "
+                                  f"{_dim_text(parse_quantity(str(q.text)))} (its value is "
+                                  f"{q.text!r}), found {text!r} of dimension "
+                                  f"{_dim_text(spread)}")
+        half = to_si(spread)
+        if not (math.isfinite(half) and half >= 0):
+            raise self.error(key, f"expected a finite spread >= 0, found {text!r}")
+        return half
+
+    def _check_support(self, key: str, q: _Datum, lo: float, hi: float, what: str) -> None:
+        """Refuse a support ``[lo, hi]`` [SI] that leaves the range ``q``'s spec allows."""
+        for end in (lo, hi):
+            problem = range_error(end, q.spec, _si_unit(parse_quantity(str(q.text))))
+            if problem is not None:
+                shown = "[" + ", ".join(f"{from_si(v, q.unit):.6g}" for v in (lo, hi)) + "]"
+                unit = f" {q.unit}" if q.unit else ""
+                where = "" if key.startswith(f"uncertainty.quantities.{q.key}.") else \
+                    f", applied to {q.key},"
+                raise self.error(key, f"{what}{where} is {shown}{unit}, which leaves the range "
+                                      f"of {q.key} = {q.text!r}: {problem}")
+
+    def distribution(self, key: str, spec: Any, q: _Datum) -> DistributionSpec:
+        """The distribution of ``spec`` about ``q``; a bounded (uniform) one within range.
+
+        A normal distribution's support is unbounded and is not checked here.
+        """
         spec = self._table(spec, key)
         self._check_keys(spec, ("kind", "cov"), key)
         kind = spec.get("kind", "normal")
@@ -626,26 +879,100 @@ class _Loader:
                 or cov < 0:
             raise self.error(f"{key}.cov", f"expected a non-negative coefficient of variation, "
                                            f"found {cov!r}")
-        if kind == "lognormal" and nominal <= 0:
-            raise self.error(key, "a lognormal distribution needs a positive nominal value")
-        return DistributionSpec(kind, nominal, float(cov))
+        if kind == "lognormal" and q.value <= 0:
+            raise self.error(key, f"a lognormal distribution needs a positive nominal value; "
+                                  f"{q.key} = {q.text!r}")
+        out = DistributionSpec(kind, q.value, float(cov))
+        if kind == "uniform":
+            half = math.sqrt(3.0) * out.std  # a uniform of half-width h has std h/sqrt(3)
+            self._check_support(key, q, q.value - half, q.value + half,
+                                f"the uniform distribution's support (cov = {cov!r})")
+        return out
 
-    def paper(self, table: Any) -> PaperReference:
+    def paper(self, table: Any, design: DesignSpace) -> PaperReference:
+        """The paper's printed results, their names and units checked against the problem.
+
+        Names are the design variables and the responses of
+        :data:`~fuzzywing.schema.PAPER_RESPONSES`; a unit must have its response's dimension
+        (a design variable's: that of its values).
+        """
         table = self._table(table, "paper")
         self._check_keys(table, _PAPER_KEYS, "paper")
+        dims = {**{n: _dim_text(parse_quantity(f"1 {v.unit}") if v.unit else
+                                parse_quantity("1"))
+                   for n, v in zip(design.names, design.variables, strict=True)},
+                **PAPER_RESPONSES}
+        known = sorted(dims)
+
+        def name_error(key: str, name: Any) -> ProblemFileError:
+            return self.error(key, f"unknown name {name!r}{_suggest(str(name), known)}; "
+                                   f"expected a design variable or a response: "
+                                   f"{', '.join(known)}")
 
         def pairs(name: str) -> dict[str, tuple[float, float]]:
             sub = self._table(table.get(name, {}), f"paper.{name}")
             out = {}
             for k, v in sub.items():
+                if k not in dims:
+                    raise name_error(f"paper.{name}.{k}", k)
                 if not (isinstance(v, list) and len(v) == 2 and
-                        all(isinstance(e, (int, float)) and not isinstance(e, bool) for e in v)):
+                        all(isinstance(e, (int, float)) and not isinstance(e, bool) and
+                            math.isfinite(e) for e in v)):
                     raise self.error(f"paper.{name}.{k}", f"expected [lo, hi], found {v!r}")
                 out[k] = (float(v[0]), float(v[1]))
             return out
 
-        active = self._table(table.get("active", {}), "paper.active").get("names", [])
+        active_table = self._table(table.get("active", {}), "paper.active")
+        self._check_keys(active_table, ("names",), "paper.active")
+        active = active_table.get("names", [])
+        if not isinstance(active, list) or not all(isinstance(a, str) for a in active):
+            raise self.error("paper.active.names", f"expected a list of names such as "
+                                                   f"[\"stress_taxi\"], found {active!r}")
+        for i, a in enumerate(active):
+            if a not in dims:
+                raise name_error(f"paper.active.names[{i}]", a)
         units = self._table(table.get("units", {}), "paper.units")
+        for k, u in units.items():
+            where = f"paper.units.{k}"
+            if k not in dims:
+                raise name_error(where, k)
+            if not isinstance(u, str):
+                raise self.error(where, f"expected a unit such as 'psi', found {u!r}")
+            try:
+                found = _dim_text(parse_quantity(f"1 {u}" if u.strip() else "1"))
+            except ValueError as exc:
+                raise self.error(where, f"expected a unit of dimension {dims[k]}: {exc}") from exc
+            if _dimensionality(found) != _dimensionality(dims[k]):
+                raise self.error(where, f"expected a unit of dimension {dims[k]}, that of {k}, "
+                                        f"found {u!r} of dimension {found}")
         return PaperReference(MappingProxyType(pairs("initial")),
                               MappingProxyType(pairs("optimum")), tuple(active),
                               MappingProxyType(dict(units)))
+
+
+@dataclass(frozen=True)
+class _Datum:
+    """A scalar quantity being loaded: its key, SI value, unit and text as written, spec."""
+
+    key: str
+    value: float
+    unit: str
+    text: Any
+    spec: QuantitySpec
+
+
+def _dimensionality(dim: str) -> Any:
+    """The pint dimensionality of a schema dimension string (``"dimensionless"`` included)."""
+    if dim == "dimensionless":
+        return ureg.Quantity(1.0, "").dimensionality
+    return ureg.get_dimensionality(dim)
+
+
+def _dim_text(q: pint.Quantity) -> str:
+    """The dimension of ``q`` as the schema writes it (``"dimensionless"`` for none)."""
+    return str(q.dimensionality) if q.dimensionality else "dimensionless"
+
+
+def _si_unit(q: pint.Quantity) -> str:
+    """The SI base unit of ``q``, as limits are quoted (``""`` for a pure number)."""
+    return "" if not q.dimensionality else f"{q.to_base_units().units:~}"

@@ -5,12 +5,20 @@
 ``params`` a dict of dotted keys to arrays (B,) in SI (every key of ``problem.params``).
 Builders are imported lazily, so a model whose module is missing only fails when it is asked
 for.
+
+``DECLARATIONS`` maps a model to the module that declares what the loader checks a problem file
+against before any model is built: ``design_dimensions(names, values)`` (the pint dimension of
+each design variable), ``design_names_error(names, values)`` (whether the variables fit the
+model) and ``free_dofs(options, values)`` (the model's size, the most modes it has; the
+option that sets it is ``SIZE_OPTION``), with ``values`` the problem's SI data by dotted key.
+A model without declarations is loaded unchecked on these points.
 """
 
 from __future__ import annotations
 
 import importlib
 from collections.abc import Callable, Mapping
+from types import ModuleType
 from typing import TYPE_CHECKING, Any
 
 from fuzzywing.exceptions import UnknownNameError
@@ -21,7 +29,8 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from fuzzywing.problem import Problem
 
-__all__ = ["MODELS", "AeroSurface", "ModalResult", "StructuralModel", "build_model"]
+__all__ = ["DECLARATIONS", "MODELS", "AeroSurface", "ModalResult", "StructuralModel",
+           "build_model", "declarations"]
 
 Builder = Callable[["Problem", "np.ndarray", Mapping[str, "np.ndarray"]], StructuralModel]
 
@@ -58,6 +67,20 @@ MODELS = _ModelRegistry({
     "beam": "fuzzywing.structure.beam:build",
     "fem": "fuzzywing.structure.fem:build",
 })
+
+
+#: The module declaring each model's design-variable dimensions and size (see the module's
+#: docstring), imported on first use; ``DECLARATIONS[name] = "module"`` adds a model's.
+DECLARATIONS: dict[str, str] = {
+    "beam": "fuzzywing.structure.beam",
+    "fem": "fuzzywing.structure.fem.wing",
+}
+
+
+def declarations(model: str) -> ModuleType | None:
+    """The module of :data:`DECLARATIONS` for ``model``, or None if it declares nothing."""
+    name = DECLARATIONS.get(model)
+    return None if name is None else importlib.import_module(name)
 
 
 def build_model(problem: Problem, x: np.ndarray, params: Mapping[str, np.ndarray]

@@ -22,7 +22,7 @@ uncoupled frequencies of the bare beam reproduce Table 2's omega_1, omega_2; doc
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from functools import lru_cache
 from typing import TYPE_CHECKING, Any
 
@@ -30,6 +30,7 @@ import numpy as np
 import scipy.linalg
 
 from fuzzywing.exceptions import DomainError
+from fuzzywing.schema import LENGTH
 from fuzzywing.structure.base import (
     AeroSurface,
     ModalResult,
@@ -41,7 +42,15 @@ from fuzzywing.structure.sections import section_properties
 if TYPE_CHECKING:  # pragma: no cover
     from fuzzywing.problem import Problem
 
-__all__ = ["BeamWing", "build"]
+__all__ = ["DESIGN_DIMENSIONS", "SIZE_OPTION", "BeamWing", "build", "design_dimensions",
+           "design_names_error", "free_dofs"]
+
+#: Physical dimension (pint dimensionality) of each design variable of the beam, by name: the
+#: maximum thickness ``T`` and the chord ``C`` of the double wedge are lengths. The loader checks
+#: the ``[design.T]`` and ``[design.C]`` values against it.
+DESIGN_DIMENSIONS: dict[str, str] = {"T": LENGTH, "C": LENGTH}
+#: The option that sets the beam's size (:func:`free_dofs`), named in the loader's messages.
+SIZE_OPTION = "beam_elements"
 
 #: Chordwise quadrature: 2-point Gauss-Legendre on each half chord (front, rear), as chord
 #: fractions. The integrands of piston theory on a beam section are polynomials of degree <= 2
@@ -508,3 +517,28 @@ def build(problem: Problem, x: np.ndarray, params: Mapping[str, np.ndarray]) -> 
                     params["geometry.solidity"],
                     section_model=str(opts["section_model"]),
                     n_elements=int(opts["beam_elements"]))
+
+
+# --- declarations the loader checks a problem file against (no physics) ----------------------
+
+
+def design_dimensions(names: Sequence[str], values: Mapping[str, Any]) -> dict[str, str]:
+    """Dimension of each of ``names`` the beam knows (:data:`DESIGN_DIMENSIONS`), by name.
+
+    ``values`` (the problem's SI data by dotted key) is not needed: the beam's variables are
+    named, not placed.
+    """
+    return {n: DESIGN_DIMENSIONS[n] for n in names if n in DESIGN_DIMENSIONS}
+
+
+def design_names_error(names: Sequence[str], values: Mapping[str, Any]) -> str | None:
+    """What is wrong with the design variables ``names`` for the beam, or None."""
+    if sorted(names) == sorted(DESIGN_DIMENSIONS):
+        return None
+    return (f"the beam's design variables are T (maximum thickness) and C (chord), one table "
+            f"each; found {', '.join(names) or 'none'}")
+
+
+def free_dofs(options: Mapping[str, Any], values: Mapping[str, Any]) -> int:
+    """Free DOFs of the beam, the most modes it has: ``w``, ``w'`` and ``theta`` per free node."""
+    return 3 * int(options["beam_elements"])

@@ -176,7 +176,8 @@ BAD_CASES = [
     ("initial outside", 'initial = "1.6 ft"', 'initial = "4.0 ft"',
      r"\[design\.T\.initial\]: initial design '4\.0 ft' lies outside the bounds"),
     ("design dimension", 'initial = "18.75 ft"', 'initial = "18.75 s"',
-     r"\[design\.C\.lower\]: expected the dimension of 'initial'"),
+     r"\[design\.C\.initial\]: expected a quantity of dimension \[length\] \(the beam model "
+     r"declares C so\), found '18\.75 s' of dimension \[time\]"),
     ("unparseable unit", 'pressure = "498 lbf/ft**2"', 'pressure = "498 blorbs"',
      r"\[flight\.pressure\]: expected a quantity such as .*cannot parse '498 blorbs'"),
     ("bad option choice", 'section_model = "cavity"', 'section_model = "cavty"',

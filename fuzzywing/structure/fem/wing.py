@@ -20,7 +20,7 @@ the section is a parabolic arc of thickness ratio ``thickness_ratio``, half-thic
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from functools import lru_cache
 from typing import Any
 
@@ -29,15 +29,24 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from fuzzywing.exceptions import DomainError
+from fuzzywing.schema import AREA, LENGTH
 from fuzzywing.structure.base import AeroSurface, ModalResult, StructuralModel
 from fuzzywing.structure.fem.assembly import Assembly, assemble
 from fuzzywing.structure.fem.elements import principal_max
 from fuzzywing.structure.fem.geometry import Layout, Planform
-from fuzzywing.structure.fem.mesh import DOF_W, DOF_WMID, generate_mesh
+from fuzzywing.structure.fem.mesh import BASE_SUBDIVISIONS, DOF_W, DOF_WMID, generate_mesh
 from fuzzywing.structure.fem.modal import Serep, choose_masters, eigen, factorize, serep
 from fuzzywing.units import G0
 
-__all__ = ["FEWing", "cached_assembly"]
+__all__ = ["SIZE_OPTION", "FEWing", "cached_assembly", "design_dimensions", "design_names_error",
+           "free_dof_count", "free_dofs"]
+
+#: Physical dimension (pint dimensionality) of the design variables, by position (Table 4): the
+#: skin thicknesses (one per skin region, root first) and the web thickness are lengths, the
+#: last variable, the bars' cross-sectional area, an area. Example 2: x1..x5 [length], x6 area.
+THICKNESS_DIMENSION, BAR_AREA_DIMENSION = LENGTH, AREA
+#: The option that sets the mesh's size (:func:`free_dofs`), named in the loader's messages.
+SIZE_OPTION = "refinement"
 
 #: Number of design variables: four skin regions, web thickness, bar area (Table 4).
 N_WEB, N_BAR = "web thickness", "bar area"
@@ -444,3 +453,69 @@ def build(problem: Any, x: np.ndarray, params: Mapping[str, Any]) -> FEWing:
                   shear_modulus=shear, level=level, names=problem.design.names)
     wing.prefetch_modes = max(int(opts["flutter_modes"]), 2)
     return wing
+
+
+# --- declarations the loader checks a problem file against (no physics) ----------------------
+
+
+def design_dimensions(names: Sequence[str], values: Mapping[str, Any]) -> dict[str, str]:
+    """Dimension of each design variable by position: thicknesses, then the bar area last.
+
+    ``values`` are the problem's SI data by dotted key. When the count does not fit the layout
+    the positions mean nothing: no dimension is returned, and :func:`design_names_error` says
+    what is wrong.
+    """
+    if design_names_error(names, values) is not None:
+        return {}
+    last = len(names) - 1
+    return {n: BAR_AREA_DIMENSION if i == last else THICKNESS_DIMENSION
+            for i, n in enumerate(names)}
+
+
+def design_names_error(names: Sequence[str], values: Mapping[str, Any]) -> str | None:
+    """What is wrong with the number of design variables for this layout, or None.
+
+    One skin thickness per skin region (``geometry.skin_region_fractions``), the web thickness
+    and the bar area.
+    """
+    fractions = values.get("geometry.skin_region_fractions")
+    if fractions is None:
+        return None  # reported as a missing key of [geometry]
+    regions = len(np.atleast_1d(fractions)) - 1
+    if len(names) == regions + 2:
+        return None
+    return (f"the FE wing needs {regions + 2} design variables, in this order: {regions} skin "
+            f"thicknesses (one per region of geometry.skin_region_fractions, root first), the web "
+            f"thickness and the bar area; found {len(names)} ({', '.join(names)})")
+
+
+def free_dof_count(spar_fractions: Any, rib_fractions: Any, skin_region_fractions: Any,
+                   level: int) -> int:
+    """Free DOFs of the mesh :func:`~fuzzywing.structure.fem.mesh.generate_mesh` would make.
+
+    Counted from the stations alone, without building the mesh: ``u``, ``v`` of every top node
+    off the root and ``w`` of every web node off the root, top and mid-plane (interior bay
+    nodes' ``w`` are constrained to the spars').
+
+    Parameters
+    ----------
+    spar_fractions, rib_fractions, skin_region_fractions : array_like
+        The stations of the layout [-].
+    level : int
+        Refinement level.
+    """
+    n_span, n_chord = (b * 2 ** int(level) for b in BASE_SUBDIVISIONS)
+    span_st = np.unique(np.concatenate([np.atleast_1d(rib_fractions),
+                                        np.atleast_1d(skin_region_fractions)]))
+    spars = np.unique(np.atleast_1d(spar_fractions))
+    rows = (span_st.size - 1) * n_span + 1
+    cols = (spars.size - 1) * n_chord + 1
+    rib_rows = int(np.count_nonzero(np.unique(np.atleast_1d(rib_fractions)) > span_st[0]))
+    web_nodes = rib_rows * cols + (rows - 1 - rib_rows) * spars.size
+    return 2 * (rows - 1) * cols + 2 * web_nodes
+
+
+def free_dofs(options: Mapping[str, Any], values: Mapping[str, Any]) -> int:
+    """Free DOFs of the FE wing of a problem, the most modes it has (:func:`free_dof_count`)."""
+    return free_dof_count(values["geometry.spar_fractions"], values["geometry.rib_fractions"],
+                          values["geometry.skin_region_fractions"], int(options["refinement"]))
