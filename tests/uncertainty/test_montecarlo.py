@@ -212,3 +212,84 @@ def test_non_finite_outputs_are_reported_with_their_count():
         res.probability(lambda s: s["y"] > 0.5)
     p = res.probability(lambda s: np.isnan(s["y"]) | (s["y"] > 0.5), allow_nonfinite=True)
     assert p.k == int(np.count_nonzero(res.inputs["a"] > 0.5))
+
+
+# -- the estimators' intervals: width by hand, coverage over many seeds ------------------------
+
+#: The standard normal's 97.5 % point (tables, e.g. Abramowitz & Stegun 26.2.23's inverse).
+Z975 = 1.959963984540054
+
+
+def _run(n, seed, dist):
+    return MonteCarlo(n=n, seed=seed).run(lambda x: {"y": x["a"]}, {"a": dist})
+
+
+def test_mean_interval_is_z_times_the_standard_error():
+    res = _run(37, 3, stats.norm(2.0, 0.5))
+    y = [float(v) for v in res.outputs["y"]]
+    n = len(y)
+    xbar = sum(y) / n
+    s = math.sqrt(sum((v - xbar) ** 2 for v in y) / (n - 1))  # the unbiased variance's root
+    est = res.mean("y")
+    assert float(est.estimate) == pytest.approx(xbar, rel=1e-13)
+    assert float(est.stderr) == pytest.approx(s / math.sqrt(n), rel=1e-12)
+    assert float(est.ci.lo) == pytest.approx(xbar - Z975 * s / math.sqrt(n), rel=1e-12)
+    assert float(est.ci.hi) == pytest.approx(xbar + Z975 * s / math.sqrt(n), rel=1e-12)
+
+
+def test_std_error_is_the_delta_method_of_the_fourth_moment():
+    # normal data: m4 = 3 sigma^4, so se(s) = sqrt((3 - 1) sigma^4 / (4 n sigma^2)) =
+    # sigma / sqrt(2 n) (e.g. Kendall & Stuart, Vol. 1, 10.8); n = 20000 leaves the fourth
+    # moment's sampling error at about 2 %
+    n = 20000
+    res = _run(n, 11, stats.norm(0.0, 3.0))
+    est = res.std("y")
+    assert float(est.stderr) == pytest.approx(float(est.estimate) / math.sqrt(2 * n), rel=0.08)
+    assert float(est.ci.hi - est.ci.lo) == pytest.approx(2 * Z975 * float(est.stderr), rel=1e-12)
+
+
+def test_median_interval_is_between_the_40th_and_61st_order_statistics():
+    # distribution-free 95 % interval of the median for n = 100: order statistics 40 and 61,
+    # the ranks n/2 -+ 0.98 sqrt(n) rounded outward (Conover, Practical Nonparametric
+    # Statistics, 3rd ed., Sec. 3.2)
+    res = _run(100, 5, stats.uniform(0.0, 1.0))
+    y = np.sort(res.outputs["y"])
+    est = res.quantile(0.5, "y")
+    assert float(est.ci.lo) == y[39] and float(est.ci.hi) == y[60]
+
+
+def _coverage(estimate, truth, n, reps, dist, seed0=1000):
+    """Fraction of ``reps`` seeded runs whose 95 % interval of ``estimate`` holds ``truth``."""
+    hits = 0
+    for r in range(reps):
+        ci = estimate(_run(n, seed0 + r, dist)).ci
+        hits += float(ci.lo) <= truth <= float(ci.hi)
+    return hits / reps
+
+
+#: (name, estimator, truth, distribution): the mean and standard deviation of N(1, 2^2) and
+#: the median of U(0, 1).
+ESTIMATORS = [
+    ("mean", lambda r: r.mean("y"), 1.0, stats.norm(1.0, 2.0)),
+    ("std", lambda r: r.std("y"), 2.0, stats.norm(1.0, 2.0)),
+    ("median", lambda r: r.quantile(0.5, "y"), 0.5, stats.uniform(0.0, 1.0)),
+]
+
+
+@pytest.mark.parametrize("name,estimate,truth,dist", ESTIMATORS, ids=[e[0] for e in ESTIMATORS])
+def test_intervals_cover_about_95_percent(name, estimate, truth, dist):
+    # 300 seeds of n = 200: the binomial standard deviation of the coverage is 1.3 %, so
+    # [0.90, 0.99] is about -4 to +3 of them around 95 %. An interval half as wide covers
+    # about 68 %, one twice as wide nearly 100 %: both fail
+    cov = _coverage(estimate, truth, 200, 300, dist)
+    assert 0.90 <= cov <= 0.99, (name, cov)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name,estimate,truth,dist", ESTIMATORS, ids=[e[0] for e in ESTIMATORS])
+def test_intervals_cover_95_percent_over_many_seeds(name, estimate, truth, dist):
+    # 4000 seeds of n = 400: coverage standard deviation 0.34 %; the normal-theory mean and the
+    # delta-method std are asymptotic (about 94.5-95 % at this n), the order-statistic median
+    # interval is conservative (>= 95 % by construction)
+    cov = _coverage(estimate, truth, 400, 4000, dist, seed0=50_000)
+    assert 0.935 <= cov <= 0.965, (name, cov)
