@@ -144,6 +144,31 @@ def test_typical_section_flutter_matches_independent_state_space(order):
     assert res.frequency[0] == pytest.approx(abs(lam[np.argmax(lam.real)].imag), rel=1e-5)
 
 
+@pytest.mark.parametrize("zeta", [0.025, 0.08])
+def test_damped_typical_section_flutter_matches_independent_state_space(zeta):
+    # modal damping zeta on both modes, built here in the physical coordinates (h, alpha):
+    # C = M Phi diag(2 zeta omega) Phi^T M for mass-normalized modes Phi (the damping matrix
+    # whose modal form is diag(2 zeta omega)); the search works in modal coordinates instead
+    ts = TypicalSection(d=0.1, tau=0.04)
+    lam, phi = scipy.linalg.eigh(ts._k, ts._m)
+    c_s = ts._m @ phi @ np.diag(2.0 * zeta * np.sqrt(lam)) @ phi.T @ ts._m
+    minv = np.linalg.inv(ts._m)
+
+    def growth(m):
+        a = hand_state_matrix(ts, m, 2)
+        a[2:, 2:] -= minv @ c_s
+        return np.linalg.eigvals(a).real.max()
+
+    grid = np.linspace(1.0, 40.0, 400)
+    j = np.flatnonzero([growth(m) > 0 for m in grid])[0]
+    ref = scipy.optimize.brentq(growth, grid[j - 1], grid[j], xtol=1e-12)
+    res = find_flutter(system_of(ts, 2, zeta=zeta), mach_max=40.0)
+    assert res.found[0] and res.mach[0] == pytest.approx(ref, rel=1e-7)
+    # the term matters: the undamped section flutters measurably earlier
+    undamped = find_flutter(system_of(ts, 2), mach_max=40.0).mach[0]
+    assert res.mach[0] > undamped * (1.0 + 1e-3)
+
+
 def test_first_order_coincident_axes_no_flutter():
     # negative test (PHYSICS): first order with elastic axis, centre of gravity and aerodynamic
     # centre at mid-chord has no bending-torsion coupling: no flutter at any Mach number
