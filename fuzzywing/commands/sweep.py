@@ -79,10 +79,11 @@ def connect(address: str) -> Any:
     thread.join(CONNECT_TIMEOUT + 1.0)
     if "client" in box:
         return box["client"]
-    exc = box.get("error")
-    if exc is not None and not isinstance(exc, OSError | TimeoutError):
-        raise exc
-    reason = "no answer" if exc is None else (str(exc).splitlines()[0] or type(exc).__name__)
+    failure = box.get("error")
+    if failure is not None and not isinstance(failure, OSError | TimeoutError):
+        raise failure
+    reason = ("no answer" if failure is None
+              else (str(failure).splitlines()[0] or type(failure).__name__))
     raise FuzzyWingError(f"--scheduler {address}: no Dask scheduler answered within "
                          f"{CONNECT_TIMEOUT:g} s ({reason})")
 

@@ -1,4 +1,8 @@
-"""Gust: atmosphere, spectrum, quasi-static limit, single-DOF PSD closed forms, bad input."""
+"""Gust: atmosphere, spectrum, quasi-static limit, single-DOF closed forms, bad input, the kernel.
+
+The tests of the package's modules against the per-sample oracles of ``reference_gust`` are in
+``test_gust_<module>.py``.
+"""
 
 from __future__ import annotations
 
@@ -53,6 +57,14 @@ def test_von_karman_spectrum_has_unit_variance():
     total = sum(quad(lambda x: float(von_karman_psd(x, SCALE, SPEED)), lo, hi, limit=200)[0]
                 for lo, hi in ((0, 1), (1, 1e3), (1e3, 1e6)))
     assert total == pytest.approx(1.0, abs=1e-4)  # the omega^-5/3 tail beyond 1e6 rad/s
+
+
+def test_one_minus_cosine_gust_shape():
+    # (U/2)(1 - cos(2 pi s / L)): 0 at the ends, U at mid-length, U/2 at the quarter points,
+    # nothing before the front arrives or after the gust has passed
+    s = np.array([-1.0, 0.0, 5.0, 10.0, 20.0, 15.0, 20.0 + 1e-9])
+    np.testing.assert_allclose(one_minus_cosine_gust(s, 3.0, 20.0),
+                               [0.0, 0.0, 1.5, 3.0, 0.0, 1.5, 0.0], rtol=1e-15, atol=1e-15)
 
 
 def _restrained_dof(aero: str, k: float = 1e6, m: float = 100.0, area: float = 10.0):
@@ -179,9 +191,9 @@ def test_example1_gust_takes_the_larger_approach():
 
 
 def test_example1_long_gust_on_a_heavy_airplane_is_quasi_static():
-    # airplane 1e6 times heavier in a gust 2000 chords long: the plunge's time constant
-    # M V / (q a S) ~ 5e5 s dwarfs the 74 s of the gust, and the first mode responds statically
-    # to the quasi-steady gust lift q a A_p U / V of the points
+    # airplane 1e6 times heavier in a gust 1000 chords long (the schema's longest): the
+    # plunge's time constant M V / (q a S) ~ 5e5 s dwarfs the 37 s of the gust, and the first
+    # mode responds statically to the quasi-steady gust lift q a A_p U / V of the points
     from fuzzywing import load_problem
     from fuzzywing.analysis._dynamics import modal_basis
     from fuzzywing.analysis.gust import gust_of_model
@@ -189,7 +201,7 @@ def test_example1_long_gust_on_a_heavy_airplane_is_quasi_static():
     from fuzzywing.structure import build_model
 
     prob = load_problem("example1")
-    heavy = {"masses.fuselage": prob.value("masses.fuselage") * 1e6, "gust.length_chords": 2000.0}
+    heavy = {"masses.fuselage": prob.value("masses.fuselage") * 1e6, "gust.length_chords": 1000.0}
     params, _ = _params(prob, heavy, 1)
     model = build_model(prob, prob.design.x0[None, :], params)
     case = gust_of_model(model, params, {**prob.options, "gust_aero": "quasi_steady"}, n_out=4001)
@@ -202,49 +214,6 @@ def test_example1_long_gust_on_a_heavy_airplane_is_quasi_static():
     q = np.einsum("bdn,bdk->bnk", basis.shapes, load) / basis.omega[:, :, None] ** 2
     static = basis.stress(q)[0, 0]
     assert case.discrete.max_stress[0] == pytest.approx(static, rel=2e-3)
-
-
-def test_small_matrix_exponential_matches_scipy():
-    import scipy.linalg
-
-    from fuzzywing.analysis._dynamics import expm_small
-
-    rng = np.random.default_rng(7)
-    for n, scale in ((2, 0.1), (6, 3.0), (16, 40.0)):
-        a = rng.normal(size=(n, n)) * scale
-        ref = scipy.linalg.expm(a)
-        np.testing.assert_allclose(expm_small(a), ref, rtol=0, atol=1e-11 * np.abs(ref).max())
-    # a nilpotent (defective) matrix: exp([[0, t], [0, 0]]) = [[1, t], [0, 1]]
-    np.testing.assert_allclose(expm_small(np.array([[0.0, 2.5], [0.0, 0.0]])),
-                               [[1.0, 2.5], [0.0, 1.0]], atol=1e-15)
-
-
-def test_default_frequency_grid_is_converged_for_example1():
-    # the per-sample grid (log-spaced + dense near the natural and aeroelastic frequencies)
-    # against 400,000 log-spaced points
-    from fuzzywing import load_problem
-    from fuzzywing.analysis._dynamics import half_airplane_mass, modal_basis
-    from fuzzywing.kernel import _params
-    from fuzzywing.structure import build_model
-
-    prob = load_problem("example1")
-    params, _ = _params(prob, None, 1)
-    model = build_model(prob, prob.design.x0[None, :], params)
-    basis = modal_basis(model, 1)
-    surf = model.surface
-    mac = (surf.area * surf.chord).sum(axis=1) / surf.area.sum(axis=1)
-    rho, a = isa(params["gust.altitude"])
-    v = params["gust.forward_velocity"]
-    w, wx = model.point_displacement(basis.shapes)
-    gm = gust_model(density=rho, speed=v, mach=v / a, area=surf.area, x=surf.x, y=surf.y,
-                    w_shapes=w, wx_shapes=wx, omega=basis.omega, chord=mac,
-                    mass=half_airplane_mass(model, params, prob.options), coupling=basis.coupling)
-    kw = dict(speed=v, scale=params["gust.turbulence_scale"],
-              intensity=params["gust.design_intensity"],
-              stress_coeff=basis.signed_stress_coefficients())
-    default = psd_gust_response(gm, **kw)
-    fine = psd_gust_response(gm, omega=np.geomspace(1e-5, 1e4, 400_000), **kw)
-    assert default.a_bar[0] == pytest.approx(fine.a_bar[0], rel=1e-3)
 
 
 def test_time_and_frequency_domain_agree():
@@ -268,83 +237,6 @@ def test_time_and_frequency_domain_agree():
     np.testing.assert_allclose(via_fft, signed, rtol=0, atol=3e-4 * np.abs(signed).max())
 
 
-@pytest.mark.parametrize("delayed", [False, True])
-def test_batched_psd_response_matches_the_per_sample_solve(delayed, monkeypatch,
-                                                           varied_example1):
-    # varied Example 1 designs and data: the stacked eigen-decompositions (modal superposition
-    # of the frequency response) give the per-sample linear solves' a_bar; with made-up gust
-    # delays (a swept wing's penetration) the phase factors of the delay groups are exercised
-    import dataclasses
-
-    from fuzzywing.analysis import gust
-
-    b = 9
-    prob, model, params = varied_example1(b, 5, ("material.youngs_modulus", "geometry.semispan"))
-    rng = np.random.default_rng(5)  # the made-up delays
-    seen = {}
-    plain = gust.psd_gust_response
-
-    def capture(gm, **kw):
-        seen.update(gm=gm, kw=kw)
-        return plain(gm, **kw)
-
-    monkeypatch.setattr(gust, "psd_gust_response", capture)
-    gust.gust_of_model(model, params, prob.options, model.modes(3))
-    assert b >= gust.BATCHED_MIN
-    gm, kw = seen["gm"], seen["kw"]
-    if delayed:
-        delay = np.round(rng.uniform(0, 0.02, gm.delay.shape), 3)  # a few distinct groups
-        gm = dataclasses.replace(gm, delay=delay)
-    new = plain(gm, batched=True, **kw)
-    ref = plain(gm, batched=False, **kw)
-    assert np.ptp(ref.a_bar) > 0.01 * ref.a_bar.mean()
-    np.testing.assert_allclose(new.a_bar, ref.a_bar, rtol=1e-10)
-    scale = np.abs(ref.stress_response).max(axis=2, keepdims=True)
-    assert np.all(np.abs(new.stress_response - ref.stress_response) <= 1e-10 * scale)
-
-
-def test_leading_edge_delay_of_a_swept_strip_layout():
-    # two strips of two points each, the outer strip 0.3 m further aft: its delay is 0.3 / V
-    from fuzzywing.analysis.gust import _leading_edge_delay
-
-    x = np.array([[0.0, 1.0, 0.3, 1.3]])
-    y = np.array([[1.0, 1.0, 2.0, 2.0]])
-    np.testing.assert_allclose(_leading_edge_delay(x, y, np.array([150.0])),
-                               [[0.0, 0.0, 0.002, 0.002]], rtol=1e-12)
-
-
-@pytest.mark.parametrize("options", [{}, {"gust_aero": "quasi_steady", "gust_modes": 2}])
-def test_batched_discrete_gust_matches_the_per_sample_recursions(options, monkeypatch,
-                                                                 varied_example1):
-    # varied Example 1 samples: stacked matrix exponentials, eigen-decompositions and the time
-    # loop over the batch give the per-sample histories and peaks
-    from fuzzywing.analysis import gust
-
-    b = 9
-    prob, model, params = varied_example1(b, 6, ("material.youngs_modulus", "geometry.semispan"))
-    opts = {**prob.options, **options}
-    modes = model.modes(3)
-    assert b >= gust.BATCHED_MIN
-    new = gust.gust_of_model(model, params, opts, modes).discrete
-    monkeypatch.setattr(gust, "BATCHED_MIN", 10**9)
-    ref = gust.gust_of_model(model, params, opts, modes).discrete
-    assert np.ptp(ref.max_stress) > 0.01 * ref.max_stress.mean()
-    np.testing.assert_allclose(new.max_stress, ref.max_stress, rtol=1e-10)
-    assert np.abs(new.modal - ref.modal).max() <= 1e-10 * np.abs(ref.modal).max()
-
-
-def test_batched_matrix_exponential_matches_the_single_matrix_routine():
-    # matrices of very different norms (different scalings 2^-s) in one stack
-    from fuzzywing.analysis._dynamics import expm_small
-    from fuzzywing.analysis.gust import _batched_expm
-
-    rng = np.random.default_rng(7)
-    a = rng.normal(size=(4, 5, 5)) * np.array([0.01, 1.0, 30.0, 0.0])[:, None, None]
-    out = _batched_expm(a)
-    for i in range(4):
-        np.testing.assert_allclose(out[i], expm_small(a[i]), rtol=1e-12, atol=1e-14)
-
-
 def test_kernel_gust_maximum_without_the_history_equals_the_history_maximum(nominal_params):
     # the registered analysis skips the stress history and finds its maximum by the exact
     # bounded search: the same value as the maximum of the full history
@@ -365,128 +257,20 @@ def test_kernel_gust_maximum_without_the_history_equals_the_history_maximum(nomi
     np.testing.assert_allclose(res["stress_gust_discrete"], full.max_stress, rtol=1e-12)
 
 
-def _random_gust_model(b: int, seed: int):
-    """A small clamped two-mode gust model of ``b`` samples with distinct data per sample."""
-    rng = np.random.default_rng(seed)
-    pts = 6
-    rho, a = isa(ALT)
-    return gust_model(density=rho, speed=SPEED * (1 + 0.05 * rng.uniform(-1, 1, b)),
-                      mach=SPEED / a, area=rng.uniform(0.5, 1.5, (b, pts)),
-                      x=rng.uniform(0, 2, (b, pts)), y=rng.uniform(0, 5, (b, pts)),
-                      w_shapes=rng.normal(size=(b, pts, 2)) * 0.1,
-                      wx_shapes=rng.normal(size=(b, pts, 2)) * 0.01,
-                      omega=np.array([20.0, 70.0]) * (1 + 0.1 * rng.uniform(-1, 1, (b, 1))),
-                      chord=2.0, mass=500.0 * (1 + 0.1 * rng.uniform(-1, 1, b)),
-                      coupling=rng.uniform(0.5, 1.0, (b, 2)))
+def test_the_package_exports_its_names_and_registers_the_analysis():
+    # the subpackage keeps the public names of the former single module and, imported by the
+    # registry's built-in list, registers the kernel's "gust" analysis
+    import fuzzywing.analysis.gust as gust
+    from fuzzywing.analysis.registry import ANALYSES, BUILTIN_MODULES, load_builtin
 
-
-def test_batched_delay_groups_equal_the_per_sample_groups():
-    # repeated delays (points of one strip) and a different number of groups per sample: the
-    # padded batch arrays hold each sample's distinct delays and summed weights, in the same
-    # summation order (bit for bit)
-    import dataclasses
-
-    from fuzzywing.analysis.gust import _batched_delay_groups, _delay_groups
-
-    gm = _random_gust_model(4, 11)
-    delay = np.array([[0.0, 0.0, 0.01, 0.01, 0.01, 0.03],
-                      [0.02, 0.0, 0.02, 0.0, 0.02, 0.0],
-                      [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-                      [0.05, 0.04, 0.03, 0.02, 0.01, 0.0]])
-    gm = dataclasses.replace(gm, delay=delay)
-    tau, wts = _batched_delay_groups(gm)
-    assert tau.shape == (4, 6) and wts.shape == (4, gm.n_x, 6)
-    for s in range(4):
-        d, w = _delay_groups(gm, s)
-        np.testing.assert_array_equal(tau[s, :d.size], d)
-        np.testing.assert_array_equal(wts[s, :, :d.size], w)
-        assert not np.any(tau[s, d.size:]) and not np.any(wts[s, :, d.size:])
-
-
-def test_batched_frequency_grids_equal_the_per_sample_grid():
-    # the vectorized peaks (distinct natural and aeroelastic frequencies, padded by the largest)
-    # and grids against np.unique + np.pad + frequency_grid per sample
-    from fuzzywing.analysis.gust import _frequency_grids, _grid_peaks, frequency_grid
-
-    rng = np.random.default_rng(12)
-    b = 5
-    omega = rng.uniform(5, 50, (b, 2))
-    omega[1, 1] = omega[1, 0]  # a repeated natural frequency
-    pair = rng.uniform(-2, -0.1, (b, 2)) + 1j * rng.uniform(1, 80, (b, 2))
-    lam = np.concatenate([pair, pair.conj(), rng.uniform(-30, -1, (b, 3)) + 0j], axis=1)
-    lam[2, 0] = lam[2, 2] = -1.0 + 1j * omega[2, 0]  # an imaginary part equal to a mode
-    lam[2, 2] = lam[2, 0].conjugate()
-    lam[3, 1] = lam[3, 3] = -0.5 + 0j  # a pair turned real: fewer peaks in this sample
-    peaks = _grid_peaks(omega, lam)
-    lo = rng.uniform(1e-3, 1e-2, b)
-    hi = np.maximum(20.0 * peaks.max(axis=1), 1.0)
-    grids = _frequency_grids(peaks, hi, lo)
-    rows = [np.unique(np.concatenate([omega[s], lam[s].imag[lam[s].imag > 1e-9]]))
-            for s in range(b)]
-    width = max(r.size for r in rows)
-    assert peaks.shape == (b, width) and rows[3].size < width
-    for s, r in enumerate(rows):
-        np.testing.assert_array_equal(peaks[s], np.pad(r, (0, width - r.size), mode="edge"))
-        np.testing.assert_array_equal(grids[s], frequency_grid(peaks[s], hi[s], omega_min=lo[s]))
-
-
-def test_leading_edge_delay_of_a_batch_with_two_layouts():
-    # samples of one batch may have different point layouts: each sample's delays are those of
-    # its own layout and speed
-    from fuzzywing.analysis.gust import _leading_edge_delay
-
-    rng = np.random.default_rng(13)
-    x1, y1 = rng.uniform(0, 2, 12), np.repeat(np.arange(4.0), 3)
-    x2, y2 = rng.uniform(0, 3, 12), np.repeat(np.arange(3.0), 4)
-    x = np.stack([x1, x2, x1, x2])
-    y = np.stack([y1, y2, y1, y2])
-    v = np.array([150.0, 160.0, 170.0, 150.0])
-    out = _leading_edge_delay(x, y, v)
-    for s in range(4):
-        np.testing.assert_array_equal(out[s], _leading_edge_delay(x[s:s + 1], y[s:s + 1],
-                                                                  v[s:s + 1])[0])
-    assert np.ptp(out[0]) > 0 and np.ptp(out[1]) > 0
-    np.testing.assert_allclose(out[1] * 160.0, out[3] * 150.0, rtol=1e-15)  # same layout
-
-
-def test_batched_hold_response_from_the_state_eigenvectors_matches_its_own_decomposition():
-    # the step matrix exp(A dt) diagonalized through A's eigenvectors and exp(lambda dt)
-    # against the decomposition of exp(A dt) itself, and the leading rows alone against all
-    from fuzzywing.analysis.gust import _batched_delay_groups, _batched_foh_response, _stacked_eig
-
-    gm = _random_gust_model(6, 14)
-    tau, wts = _batched_delay_groups(gm)
-    t = np.linspace(0.0, 0.5, 301)
-    wg = one_minus_cosine_gust(SPEED * (t[None, None, :] - tau[:, :, None]), 3.0, 20.0)
-    u = np.matmul(wts, wg)
-    dt = t[1] - t[0]
-    own, good_own = _batched_foh_response(gm.a, gm.b, u, dt)
-    shared, good = _batched_foh_response(gm.a, gm.b, u, dt, rows=gm.n_x, eig=_stacked_eig(gm))
-    assert good.all() and good_own.all() and shared.shape == (6, gm.n_x, t.size)
-    scale = np.abs(own[:, :gm.n_x]).max(axis=2, keepdims=True)
-    assert np.all(scale > 0)
-    assert np.all(np.abs(shared - own[:, :gm.n_x]) <= 1e-10 * scale)
-    # and the per-sample routine (lfilter on the eigen-coordinates)
-    from fuzzywing.analysis.gust import _foh_response
-
-    for s in range(6):
-        ref = _foh_response(gm.a[s], gm.b[s], u[s], dt)[:gm.n_x]
-        assert np.all(np.abs(shared[s] - ref) <= 1e-10 * scale[s])
-
-
-def test_discrete_gust_of_a_sample_does_not_depend_on_its_batch():
-    # each sample takes its own time step and duration (from its own frequencies and gust
-    # passage), so the samples that share a batch do not move its sampled peak
-    import fuzzywing as fw
-
-    prob = fw.load_problem("example1")
-    rng = np.random.default_rng(4)
-    b = 12
-    x = prob.design.x0 * (1 + 0.05 * rng.uniform(-1, 1, (b, 2)))
-    e = prob.value("material.youngs_modulus") * (1 + 0.05 * rng.uniform(-1, 1, b))
-    whole = fw.analyze(prob, x, {"material.youngs_modulus": e}, analyses=("gust",))
-    part = fw.analyze(prob, x[8:], {"material.youngs_modulus": e[8:]}, analyses=("gust",))
-    one = fw.analyze(prob, x[9], {"material.youngs_modulus": e[9]}, analyses=("gust",))
-    for key in ("stress_gust_discrete", "stress_gust"):
-        np.testing.assert_allclose(whole[key][8:], part[key], rtol=1e-10)
-        np.testing.assert_allclose(whole[key][9], one[key][0], rtol=1e-10)
+    assert "fuzzywing.analysis.gust" in BUILTIN_MODULES
+    load_builtin()
+    assert ANALYSES["gust"].func is gust.gust_analysis
+    assert set(ANALYSES["gust"].responses) == {"stress_gust", "stress_gust_discrete",
+                                               "stress_gust_psd", "gust_a_bar", "gust_mach"}
+    assert sorted(gust.__all__) == sorted([
+        "KUSSNER", "VON_KARMAN_CONSTANT", "WAGNER", "GustCase", "GustModel", "GustPSDResult",
+        "GustResult", "discrete_gust_response", "gust_analysis", "gust_of_model",
+        "frequency_grid", "gust_model", "isa", "lift_slope", "one_minus_cosine_gust",
+        "psd_gust_response", "quasi_static_gust_load", "spectral_rms", "von_karman_psd"])
+    assert all(hasattr(gust, name) for name in gust.__all__)

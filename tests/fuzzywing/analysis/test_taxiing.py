@@ -1,4 +1,5 @@
-"""Taxiing: single-DOF closed form over a 1-cosine bump, time-step convergence, the two paths."""
+"""Taxiing: single-DOF closed form over a 1-cosine bump, time-step convergence, the nonlinear
+integration, inputs (the production path against its oracles: test_taxiing_paths.py)."""
 
 from __future__ import annotations
 
@@ -118,6 +119,8 @@ def test_tire_leaves_the_ground_over_a_tall_bump():
     ({"main": GearData(M1, 0.0, 3e4, 1e3)}, "main tire stiffness"),
     ({"nose": GearData(-5.0, K2, 3e3, 1e3)}, "nose gear mass"),
     ({"duration": 0.0}, "duration"),
+    ({"duration": np.array([14.0, 0.0])}, "duration"),  # each sample its own, each checked
+    ({"time_step": np.array([0.002, 0.004])}, "time_step"),  # one time grid
     ({"time_step": -0.002}, "time_step"),
     ({"profile": lambda x: np.full_like(x, np.nan)}, "runway profile"),
     ({"omega": [0.0], "coupling": [1.0], "gear_shape": [0.0]}, "omega"),
@@ -155,7 +158,7 @@ def test_example1_taxi_over_the_stochastic_runway():
     assert np.isfinite(res["stress_taxi"][0]) and res["stress_taxi"][0] > 0
 
 
-# -- the building blocks of the fast path ----------------------------------------------------
+# -- the building blocks ---------------------------------------------------------------------
 
 
 def test_linear_recursion_matches_the_plain_loop():
@@ -203,35 +206,6 @@ def test_bounded_max_stress_search_is_exact():
     assert sum(calls) < q.shape[2]
 
 
-@pytest.mark.parametrize("candidates,store", [(1024, 0), (2, 0), (1024, 10**9)])
-def test_memory_bounded_mode_matches_the_full_histories(monkeypatch, candidates, store):
-    # a batch of three, one of them sliding (stepwise path): the lean maximum equals the
-    # maximum of the full stress history: two-pass search, its fallback when the candidates
-    # run out (2), and the stored-history search of small batches
-    import fuzzywing.analysis.taxiing as taxiing
-
-    monkeypatch.setattr(taxiing, "_LEAN_CANDIDATES", candidates)
-    monkeypatch.setattr(taxiing, "_LEAN_STORE", store)
-    kw = dict(airframe_mass=8800.0,
-              main=GearData(326.0, 1.25e6, 29000.0, np.array([1e9, 500.0, 1e9])),
-              nose=GearData(80.0, 8.75e4, 1750.0, 1e9), speed=np.array([0.6096, 0.6096, 1.2]),
-              gear_distance=6.096, profile=OneMinusCosineBump(HEIGHT, LENGTH), time_step=0.004,
-              omega=[30.0, 80.0, 180.0], coupling=[20.0, 0.0, 8.0], gear_shape=[0.005, 0.0, 0.01],
-              damping=0.025, duration=12.0)
-
-    def stress(q):  # a seminorm of the modal state, like a structural model's stress
-        return np.abs(np.einsum("n,bnk->bk", np.array([1e6, -3e5, 5e6]), q)) + \
-            0.5 * np.abs(np.einsum("n,bnk->bk", np.array([2e5, 1e6, 0.0]), q))
-
-    full = taxi_response(stress=stress, keep_stress=True, **kw)
-    lean = taxi_response(stress=stress, keep_stress=False, **kw)
-    assert lean.modal is None and lean.stress is None
-    np.testing.assert_array_equal(lean.locked, full.locked)
-    assert not full.locked[1]
-    np.testing.assert_allclose(lean.max_stress, full.stress.max(axis=1), rtol=1e-12)
-    np.testing.assert_allclose(lean.max_tire_force, full.tire_force.max(axis=2), rtol=1e-12)
-
-
 def test_pitch_geometry_from_the_static_forces():
     # heave and pitch on two tire springs: the centre of gravity sits where the static oleo
     # forces balance (a_main = d F_nose / (F_main + F_nose)); the locked system's frequencies
@@ -259,138 +233,3 @@ def test_pitch_geometry_from_the_static_forces():
     first = np.argmax(np.abs(res.pitch[0]) > 0)
     assert res.pitch[0, first + 10] > 0
     assert taxiing.MAX_SETTLE >= settle
-
-
-# -- the batched locked path against the per-sample path ------------------------------------
-
-
-#: The data varied in the taxi samples (with the designs).
-TAXI_KEYS = ("material.youngs_modulus", "geometry.semispan", "taxi.main_tire_stiffness",
-             "taxi.nose_tire_stiffness", "taxi.main_static_force", "taxi.damping",
-             "landing.gear_station")
-
-
-@pytest.mark.parametrize("profile", ["one_minus_cosine", "psd"])
-def test_batched_path_matches_the_per_sample_path_on_example1(profile, monkeypatch,
-                                                              varied_example1):
-    # varied designs and data of the beam: the batched recursion (time loop outside, samples
-    # inside), its bounded stress search and the per-sample lfilter path give the same maxima
-    import fuzzywing.analysis.taxiing as taxiing
-
-    prob, model, params = varied_example1(10, 3, TAXI_KEYS)
-    opts = {**prob.options, "runway_profile": profile}
-    modes = model.modes(5)
-    new = taxiing.taxi_of_model(model, params, opts, modes, keep_stress=False).result
-    monkeypatch.setattr(taxiing, "BATCHED_MIN", 10**9)  # the reference: one sample at a time
-    ref = taxiing.taxi_of_model(model, params, opts, modes, keep_stress=False).result
-    assert ref.message == "linear" and new.message == "linear"
-    assert np.ptp(ref.max_stress) > 0.01 * ref.max_stress.mean()  # the samples do differ
-    np.testing.assert_allclose(new.max_stress, ref.max_stress, rtol=1e-10)
-    np.testing.assert_allclose(new.max_tire_force, ref.max_tire_force, rtol=1e-12)
-    np.testing.assert_array_equal(new.locked, ref.locked)
-
-
-@pytest.mark.parametrize("method", ["auto", "linear"])
-def test_batched_path_hands_sliding_and_lifting_samples_to_the_per_sample_path(method):
-    # one sample slides in its oleo (friction 500 N), one lifts its tire off (tall bump, light
-    # static force), the others stay locked: the batched result equals the per-sample one,
-    # whichever path each sample takes
-    b = 9
-    friction = np.full(b, 1e9)
-    friction[2] = 500.0
-    static = np.full(b, 29000.0)
-    static[5] = 300.0
-    kw = dict(airframe_mass=8800.0 * np.linspace(1.0, 1.1, b),
-              main=GearData(326.0, 1.25e6, static, friction),
-              nose=GearData(80.0, 8.75e4, 1750.0, 1e9), speed=0.6096, gear_distance=6.096,
-              profile=OneMinusCosineBump(0.1, 2.0), time_step=0.004,
-              omega=[30.0, 80.0, 180.0], coupling=[20.0, 0.0, 8.0], gear_shape=[0.005, 0.0, 0.01],
-              damping=0.025, duration=6.0, method=method)
-
-    def stress(q):  # a seminorm of the modal state, like a structural model's stress
-        return np.abs(np.einsum("n,bnk->bk", np.array([1e6, -3e5, 5e6]), q)) + \
-            0.5 * np.abs(np.einsum("n,bnk->bk", np.array([2e5, 1e6, 0.0]), q))
-
-    full = taxi_response(stress=stress, keep_stress=True, **kw)
-    new = taxi_response(stress=stress, keep_stress=False, batched=True, **kw)
-    old = taxi_response(stress=stress, keep_stress=False, batched=False, **kw)
-    assert not full.locked[2] and not full.locked[5] and full.locked[0]
-    for res in (new, old):
-        np.testing.assert_allclose(res.max_stress, full.stress.max(axis=1), rtol=1e-10)
-        np.testing.assert_allclose(res.max_tire_force, full.tire_force.max(axis=2), rtol=1e-10)
-        np.testing.assert_array_equal(res.locked, full.locked)
-
-
-def test_batched_path_with_speeds_and_gear_distances_of_its_own_per_sample(varied_example1):
-    # speed and gear distance differ between the samples: the runway is no longer one shared
-    # profile (the batched path's stride-0 shortcut does not apply) and the feature ends at a
-    # different time for each sample; the chunk bounds still give the per-sample maxima
-    import fuzzywing.analysis.taxiing as taxiing
-
-    prob, model, params = varied_example1(9, 5, TAXI_KEYS)
-    rng = np.random.default_rng(11)
-    params = dict(params)
-    for key in ("taxi.speed", "taxi.gear_distance"):
-        params[key] = np.asarray(params[key], float) * (1 + 0.05 * rng.uniform(-1, 1, 9))
-    modes = model.modes(5)
-    new = taxiing.taxi_of_model(model, params, prob.options, modes, keep_stress=False).result
-    full = taxiing.taxi_of_model(model, params, prob.options, modes, keep_stress=True).result
-    assert new.message == "linear"
-    np.testing.assert_allclose(new.max_stress, full.stress.max(axis=1), rtol=1e-10)
-    np.testing.assert_allclose(new.max_tire_force, full.tire_force.max(axis=2), rtol=1e-12)
-
-
-def test_chunk_jump_bounds_hold_for_every_step():
-    # the pass-1 bounds of the batched path: for random stable eigenvalues and drives, the
-    # states of every step of a chunk stay within Delta of the chunk's start (the inequality
-    # |xi_m - xi_0| <= |xi_0| min(2, m |lam - 1|) + sum |d|, and its quasi-static variant) and
-    # within E of the chord between the chunk's end states (second differences), and the jump
-    # reproduces the last state of the plain recursion
-    from fuzzywing.analysis import _taxi_batched as tb
-
-    rng = np.random.default_rng(2)
-    b, nk, steps, count = 6, 4, 16, 5
-    radius = rng.uniform(0.9, 1.0, (b, nk))
-    radius[:, 0] = 1.0                      # an undamped coordinate
-    angle = rng.uniform(0, 0.5, (b, nk))
-    angle[:, 1] = 1e-3                      # a slow one
-    lam = radius * np.exp(1j * angle)
-
-    class _Sb:  # the few attributes _group uses
-        pass
-
-    sb = _Sb()
-    sb.lam = lam
-    sb.vin = rng.standard_normal((b, nk, 2)) + 1j * rng.standard_normal((b, nk, 2))
-    rr = np.cumsum(rng.standard_normal((b, 2, count * steps + 1)), axis=2) * 0.01
-    xi0 = rng.standard_normal((b, nk)) + 1j * rng.standard_normal((b, nk))
-    def check(rr, expect_tight):
-        starts, delta, chord, rise, r_end, xi_last = tb._group(sb, xi0, steps, count, rr)
-        u = np.zeros((b, 2, count * steps)) if rr is None else rr[:, :, :-1] + rr[:, :, 1:]
-        xi = xi0.copy()
-        ends = np.concatenate([starts[:, 1:], xi_last[:, None]], axis=1)
-        tight_chord = False
-        for c in range(count):
-            np.testing.assert_allclose(starts[:, c], xi, rtol=1e-12, atol=1e-12)
-            for m in range(steps):
-                k = c * steps + m
-                xi = lam * xi + np.einsum("bjg,bg->bj", sb.vin, u[:, :, k])
-                assert np.all(np.abs(xi - starts[:, c]) <= delta[:, c] * (1 + 1e-12) + 1e-15)
-                t = (m + 1) / steps
-                line = (1 - t) * starts[:, c] + t * ends[:, c]
-                assert np.all(np.abs(xi - line) <= chord[:, c] * (1 + 1e-12) + 1e-15)
-                if rr is not None:
-                    r_change = np.abs(rr[:, :, k + 1] - rr[:, :, c * steps])
-                    assert np.all(r_change <= rise[:, c] + 1e-15)
-            if rr is not None:
-                np.testing.assert_allclose(r_end[:, c], rr[:, :, (c + 1) * steps])
-            tight_chord |= bool(np.any(chord[:, c] < 0.5 * delta[:, c]))
-        np.testing.assert_allclose(xi_last, xi, rtol=1e-12, atol=1e-12)
-        # the chord bound is the better one for a slow coordinate under a smooth drive
-        assert tight_chord or not expect_tight
-
-    check(rr, False)  # a random-walk runway
-    k = np.arange(count * steps + 1)
-    smooth = 0.01 * np.sin(2 * np.pi * k / 400.0)[None, None, :] * np.ones((b, 2, 1))
-    check(smooth, True)
-    check(None, True)  # free motion (no runway): the closed form and its bounds

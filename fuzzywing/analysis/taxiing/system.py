@@ -1,0 +1,345 @@
+"""Equations of motion of the taxi model: input checks, assembly, time grid and runway input.
+
+The half-airplane model of :mod:`fuzzywing.analysis.taxiing` in increments about the static
+equilibrium on the ground. The airframe DOFs are the heave ``z``, the pitch ``theta`` (when a
+pitch inertia is given) and ``N`` mass-normalized wing modes ``q``; the unsprung masses of the
+two gears come in through the attachment vectors ``c_i`` (the vertical displacement of gear
+``i``'s attachment point per airframe DOF). With the oleos locked the unsprung mass ``m_i``
+moves with its attachment, so the locked system is ``M_l x'' + C x' + K_l x = sum_i c_i k_i
+r_i`` with ``M_l = M + sum_i m_i c_i c_i^T`` and ``K_l = K + sum_i k_i c_i c_i^T``.
+
+Every sample has its own simulated time: its duration (given, or :func:`default_taxi_duration`
+of its own speed, gear distance and slowest locked frequency) over the shared time step,
+rounded up to whole steps.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from fuzzywing.analysis._dynamics import batch_param, batch_size, modal_data
+from fuzzywing.exceptions import DomainError
+from fuzzywing.units import G0
+
+__all__ = [
+    "CHECK_TOL",
+    "MAX_SETTLE",
+    "GearData",
+    "TaxiSystem",
+    "assemble",
+    "default_taxi_duration",
+    "flat_after",
+    "runway_at",
+    "slowest_locked_frequency",
+    "trapezoid",
+]
+
+#: Longest settling time added after the gears have crossed the profile [s]: one period of the
+#: slowest mode on the tires, but not more than this.
+MAX_SETTLE = 30.0
+#: Relative slack of the friction and contact checks of the locked solution (rounding of the
+#: solution, not a physical tolerance).
+CHECK_TOL = 1e-9
+
+
+@dataclass(frozen=True)
+class GearData:
+    """One landing gear of the taxi model (arrays (B,) or scalars, SI).
+
+    Attributes
+    ----------
+    mass : unsprung mass [kg], > 0.
+    tire_stiffness : tire spring ``k_t`` [N/m], > 0.
+    static_force : static oleo force ``F_s`` [N], >= 0.
+    friction : limiting Coulomb friction ``F`` of the oleo [N], >= 0.
+
+    """
+
+    mass: float | np.ndarray
+    tire_stiffness: float | np.ndarray
+    static_force: float | np.ndarray
+    friction: float | np.ndarray
+
+
+@dataclass(frozen=True)
+class TaxiSystem:
+    """The assembled taxi model of a batch (batch axis first, SI).
+
+    Attributes
+    ----------
+    ma, ca, ka : ndarray (B, n_a, n_a)
+        Airframe mass [kg, kg m, kg m^2], damping and stiffness matrices of the DOFs (heave,
+        pitch if any, modes).
+    mg, kt, fs, fr, t0 : ndarray (B, 2)
+        Unsprung masses [kg], tire stiffnesses [N/m], static oleo forces [N], oleo friction
+        limits [N] and static tire forces ``F_s + m g`` [N] of the main and nose gear.
+    c : ndarray (B, 2, n_a)
+        Attachment vectors of the main and nose gear [m per unit DOF].
+    v, dist : ndarray (B,)
+        Taxi speed [m/s] and nose-to-main gear distance [m].
+    h : float
+        Time step [s] (shared: the histories have one time grid).
+    steps : ndarray of int (B,)
+        Steps of each sample's own run.
+    iq : int
+        Index of the first modal DOF (1 without pitch, 2 with).
+    pitched : bool
+        The pitch DOF is present.
+
+    """
+
+    ma: np.ndarray
+    ca: np.ndarray
+    ka: np.ndarray
+    mg: np.ndarray
+    kt: np.ndarray
+    fs: np.ndarray
+    fr: np.ndarray
+    t0: np.ndarray
+    c: np.ndarray
+    v: np.ndarray
+    dist: np.ndarray
+    h: float
+    steps: np.ndarray
+    iq: int
+    pitched: bool
+
+    @property
+    def b(self) -> int:
+        """Batch size B."""
+        return int(self.ma.shape[0])
+
+    @property
+    def na(self) -> int:
+        """Airframe DOFs ``n_a``."""
+        return int(self.ma.shape[1])
+
+    @property
+    def n(self) -> int:
+        """Wing modes N."""
+        return self.na - self.iq
+
+    def locked(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Locked mass and stiffness matrices and the input matrix of the runway elevations.
+
+        Returns ``M_l``, ``K_l`` (B, n_a, n_a) and the input (B, n_a, 2) of the tire forces
+        ``k_i r_i`` at the gears per unit elevation [N/m].
+        """
+        m_l = self.ma + np.einsum("bi,bin,bim->bnm", self.mg, self.c, self.c)
+        k_l = self.ka + np.einsum("bi,bin,bim->bnm", self.kt, self.c, self.c)
+        inp = np.transpose(self.c * self.kt[:, :, None], (0, 2, 1))
+        return m_l, k_l, inp
+
+    def subset(self, idx: np.ndarray | slice) -> TaxiSystem:
+        """The samples ``idx`` of the batch (an index array or a slice)."""
+        return TaxiSystem(self.ma[idx], self.ca[idx], self.ka[idx], self.mg[idx], self.kt[idx],
+                          self.fs[idx], self.fr[idx], self.t0[idx], self.c[idx], self.v[idx],
+                          self.dist[idx], self.h, self.steps[idx], self.iq, self.pitched)
+
+
+def default_taxi_duration(speed: float | np.ndarray, gear_distance: float | np.ndarray,
+                          profile_length: float, slowest_omega: float | np.ndarray
+                          ) -> float | np.ndarray:
+    """Time for both gears to cross the profile plus one period of the slowest mode [s].
+
+    The settling period is capped at :data:`MAX_SETTLE`. Elementwise over arrays (a sample's
+    duration from its own data).
+
+    Parameters
+    ----------
+    speed : float or ndarray (B,)
+        Taxi speed [m/s].
+    gear_distance : float or ndarray (B,)
+        Nose-to-main gear distance [m].
+    profile_length : float
+        Length of the runway feature [m].
+    slowest_omega : float or ndarray (B,)
+        Lowest natural frequency of the airplane on its tires [rad/s] (<= 0: no settling
+        period known, :data:`MAX_SETTLE`).
+
+    Returns
+    -------
+    float or ndarray (B,)
+        The duration [s], a float when every argument is one.
+
+    """
+    w = np.asarray(slowest_omega, dtype=float)
+    with np.errstate(divide="ignore"):
+        settle = np.where(w > 0, np.minimum(2.0 * math.pi / np.where(w > 0, w, 1.0), MAX_SETTLE),
+                          MAX_SETTLE)
+    out = (np.asarray(gear_distance, float) + profile_length) / np.asarray(speed, float) + settle
+    return float(out) if out.ndim == 0 else out
+
+
+def slowest_locked_frequency(system: TaxiSystem) -> np.ndarray:
+    """Lowest natural frequency (B,) of each sample's locked airplane on its tires [rad/s]."""
+    m_l, k_l, _ = system.locked()
+    lam = np.linalg.eigvals(np.linalg.solve(m_l, k_l)).real
+    return np.sqrt(np.clip(lam.min(axis=1), 0.0, None))
+
+
+def trapezoid(m: np.ndarray, cmat: np.ndarray, k: np.ndarray, inp: np.ndarray, h: float
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Trapezoidal-rule matrices of ``m x'' + c x' + k x = inp u`` (stacked over leading axes).
+
+    Returns ``(Ad, Bh, E)`` with ``s_{k+1} = Ad s_k + Bh (u_k + u_{k+1})`` for the state
+    ``s = (x, x')`` and ``E = (I - h A / 2)^-1`` (used for extra step forces); ``m``, ``cmat``,
+    ``k`` are (..., n, n), ``inp`` (..., n, m), ``h`` the step [s].
+    """
+    n = m.shape[-1]
+    lead = m.shape[:-2]
+    minv = np.linalg.inv(m)
+    a = np.zeros(lead + (2 * n, 2 * n))
+    a[..., :n, n:] = np.eye(n)
+    a[..., n:, :n] = -minv @ k
+    a[..., n:, n:] = -minv @ cmat
+    bu = np.zeros(lead + (2 * n, inp.shape[-1]))
+    bu[..., n:, :] = minv @ inp
+    e = np.linalg.inv(np.eye(2 * n) - 0.5 * h * a)
+    return e @ (np.eye(2 * n) + 0.5 * h * a), e @ (0.5 * h * bu), e
+
+
+def runway_at(profile: Callable[[np.ndarray], np.ndarray], v: np.ndarray, dist: np.ndarray,
+              t: np.ndarray) -> np.ndarray:
+    """Runway elevation under the main and nose gear (b, 2, L) [m] at times ``t`` (L,) [s].
+
+    The nose gear is at ``v t`` on the profile, the main gear ``dist`` behind it. When every
+    sample has the same speed and gear distance (the usual case: they are rarely uncertain) the
+    profile is evaluated once and broadcast (a read-only view, stride 0; the same numbers).
+
+    Raises
+    ------
+    DomainError
+        If the profile returns elevations that are not finite or not of the shape of ``x``.
+
+    """
+    if v.size > 1 and np.all(v == v[0]) and np.all(dist == dist[0]):
+        one = runway_at(profile, v[:1], dist[:1], t)
+        return np.broadcast_to(one, (v.size,) + one.shape[1:])
+    x_nose = v[:, None] * t[None, :]
+    rr = np.stack([np.asarray(profile(x_nose - dist[:, None]), dtype=float),
+                   np.asarray(profile(x_nose), dtype=float)], axis=1)
+    if rr.shape != (x_nose.shape[0], 2, t.size) or not np.all(np.isfinite(rr)):
+        raise DomainError("the runway profile must return finite elevations of the shape of x",
+                          quantity="runway profile")
+    return rr
+
+
+def flat_after(profile: Callable[[np.ndarray], np.ndarray], v: np.ndarray, dist: np.ndarray
+               ) -> np.ndarray:
+    """Time (B,) [s] after which both gears of each sample are on the flat (inf if unknown).
+
+    A profile with a ``length`` is flat (zero) beyond it (:mod:`fuzzywing.analysis.runway`);
+    that is checked at two points before it is relied on.
+    """
+    length = getattr(profile, "length", None)
+    if length is None or not np.isfinite(length):
+        return np.full(v.shape, np.inf)
+    beyond = np.asarray(profile(np.array([length * (1 + 1e-9) + 1e-9, 2.0 * length + 1.0])))
+    if beyond.shape != (2,) or np.any(beyond != 0.0):
+        return np.full(v.shape, np.inf)
+    return (dist + length) / v
+
+
+def _shared_scalar(name: str, value: float | np.ndarray) -> float:
+    arr = np.asarray(value, dtype=float).reshape(-1)
+    if arr.size == 0 or not np.all(np.isfinite(arr)):
+        raise DomainError(f"{name} must be finite", quantity=name)
+    if np.ptp(arr) > 1e-12 * max(1.0, float(np.abs(arr).max())):
+        raise DomainError(f"{name} must be the same for every sample (one time grid)",
+                          quantity=name)
+    return float(arr[0])
+
+
+def assemble(*, airframe_mass: Any, main: GearData, nose: GearData, speed: Any,
+             gear_distance: Any, time_step: Any, duration: Any = None,
+             profile_length: float | None = None, omega: Any = None, coupling: Any = None,
+             gear_shape: Any = None, damping: Any = 0.0, pitch_inertia: Any = None,
+             gravity: float = G0) -> TaxiSystem:
+    """Check the inputs and assemble the taxi model of a batch.
+
+    The arguments are those of :func:`~fuzzywing.analysis.taxiing.taxi_response`, which
+    documents them (SI units). ``duration`` may be a float or an array (B,) [s]; omitted, each
+    sample's duration is :func:`default_taxi_duration` of its own data, which needs
+    ``profile_length`` [m].
+
+    Raises
+    ------
+    DomainError
+        On a non-positive mass, stiffness, speed, distance, time step or duration, a zero
+        natural frequency, or a heave mass not above the wing's modal participation.
+
+    """
+    n = 0 if omega is None else np.shape(omega)[-1]
+    b = batch_size(airframe_mass, speed, gear_distance, damping, pitch_inertia, duration,
+                   main.mass, main.tire_stiffness, main.static_force, main.friction,
+                   nose.mass, nose.tire_stiffness, nose.static_force, nose.friction,
+                   None if omega is None or np.ndim(omega) < 2 else omega)
+    mass = batch_param("airframe_mass", airframe_mass, b, positive=True)
+    v = batch_param("speed", speed, b, positive=True)
+    dist = batch_param("gear_distance", gear_distance, b, positive=True)
+    zeta = batch_param("damping", damping, b, nonnegative=True)
+    gears = []
+    for label, g in (("main", main), ("nose", nose)):
+        gears.append((batch_param(f"{label} gear mass", g.mass, b, positive=True),
+                      batch_param(f"{label} tire stiffness", g.tire_stiffness, b, positive=True),
+                      batch_param(f"{label} static force", g.static_force, b, nonnegative=True),
+                      batch_param(f"{label} friction", g.friction, b, nonnegative=True)))
+    mg, kt, fs, fr = (np.stack([gears[0][j], gears[1][j]], axis=1) for j in range(4))  # (B, 2)
+    h = _shared_scalar("time_step", time_step)
+    if h <= 0.0:
+        raise DomainError(f"time_step must be > 0, got {h:g}", quantity="time_step")
+    if n:
+        om = modal_data("omega", omega, b, n, positive=True)
+        cp = modal_data("coupling", np.zeros(n) if coupling is None else coupling, b, n)
+        phi = modal_data("gear_shape", np.zeros(n) if gear_shape is None else gear_shape, b, n)
+    else:
+        om = cp = phi = np.zeros((b, 0))
+    if np.any(np.einsum("bi,bi->b", cp, cp) >= mass):
+        raise DomainError("airframe_mass must exceed the wing's modal participation sum(L_i^2)",
+                          quantity="airframe_mass")
+    pitched = pitch_inertia is not None
+
+    # -- the airframe DOFs: heave, (pitch), modes ---------------------------------------------
+    na = 1 + int(pitched) + n
+    iq = 1 + int(pitched)  # first modal DOF
+    ma = np.zeros((b, na, na))
+    ma[:, 0, 0] = mass
+    ma[:, 0, iq:] = cp
+    ma[:, iq:, 0] = cp
+    ma[:, iq:, iq:] = np.eye(n)
+    ka = np.zeros((b, na, na))
+    ca = np.zeros((b, na, na))
+    idx = np.arange(iq, na)
+    ka[:, idx, idx] = om**2
+    ca[:, idx, idx] = 2.0 * zeta[:, None] * om
+    # attachment vectors c_i: vertical displacement of the gear attachment points
+    c = np.zeros((b, 2, na))
+    c[:, :, 0] = 1.0
+    c[:, 0, iq:] = phi
+    if pitched:
+        ma[:, 1, 1] = batch_param("pitch_inertia", pitch_inertia, b, positive=True)
+        tot = fs[:, 0] + fs[:, 1]
+        # moment balance of the static oleo forces about the centre of gravity
+        with np.errstate(invalid="ignore", divide="ignore"):
+            arm_main = np.where(tot > 0, dist * fs[:, 1] / tot, 0.5 * dist)
+        c[:, 0, 1] = -arm_main            # main gear aft of the c.g.: moves down when nose up
+        c[:, 1, 1] = dist - arm_main      # nose gear ahead of the c.g.
+    system = TaxiSystem(ma=ma, ca=ca, ka=ka, mg=mg, kt=kt, fs=fs, fr=fr,
+                        t0=fs + mg * gravity, c=c, v=v, dist=dist, h=h,
+                        steps=np.zeros(b, dtype=int), iq=iq, pitched=pitched)
+
+    # -- each sample's own run ---------------------------------------------------------------
+    if duration is None:
+        if profile_length is None:
+            raise DomainError("duration or profile_length is needed", quantity="duration")
+        duration = default_taxi_duration(v, dist, float(profile_length),
+                                         slowest_locked_frequency(system))
+    dur = batch_param("duration", duration, b, positive=True)
+    steps = np.ceil(dur / h - 1e-9).astype(int)
+    return replace(system, steps=np.maximum(steps, 1))
