@@ -1,14 +1,12 @@
-"""Speed of the three dynamic load cases (landing, taxiing, gust) for one Example 1 design.
+"""Speed of the three dynamic load cases (landing, taxiing, gust) through the kernel.
 
-The beam model and its modes are built once (as the kernel does before the load cases); what is
-timed is landing (solve_ivp with events, exact flight phase), taxiing (18,000 trapezoidal steps of
-0.002 s over the default 1-cosine bump, the bounded stress search) and gust (1-cosine gust in
-the time domain and the von Karman PSD), the way the registered analyses call them. Target:
-<= 50 ms for the three. Also the three cases for a batch of 10,000 varied Example 1 samples
-through ``fuzzywing.analyze`` (target <= 10 s). Measured in this process and in a child process with
-``OPENBLAS_NUM_THREADS=1`` (on a shared 2-core machine threaded BLAS contends with other
-processes); wall and CPU time, the minimum over the repeats. Then the CPU time per sample of
-each case for the small batches of the studies (:data:`TABLE`).
+One Example 1 design: ``fuzzywing.analyze`` with every analysis (modes, trim, flutter and the
+three load cases; target <= 30 ms), and each load case alone with the modal analysis it needs.
+A batch of 10,000 varied Example 1 samples through ``fuzzywing.analyze`` with every analysis
+(target <= 15 s), and each case's share. Measured in this process and, for the single design, in
+a child process with ``OPENBLAS_NUM_THREADS=1`` (on a shared 2-core machine threaded BLAS
+contends with other processes); wall and CPU time, median and minimum over the repeats. Then
+the CPU time per sample of each case for the small batches of the studies (:data:`TABLE`).
 """
 
 from __future__ import annotations
@@ -19,46 +17,28 @@ import subprocess
 import sys
 import time
 
-REPEATS = 15
+REPEATS = 21
 
 
 def _measure() -> dict[str, float | int]:
+    import numpy as np
+
     import fuzzywing as fw
-    from fuzzywing.analysis.gust import gust_of_model
-    from fuzzywing.analysis.landing import landing_of_model
-    from fuzzywing.analysis.taxiing import taxi_of_model
-    from fuzzywing.commands.loads import _params
-    from fuzzywing.structure import build_model
 
     problem = fw.load_problem("example1")
-    params = _params(problem)
-    opts = problem.options
-    t0 = time.perf_counter()
-    model = build_model(problem, problem.design.x0[None, :], params)
-    modes = model.modes(5)
-    setup = time.perf_counter() - t0
-    cases = {
-        "landing": lambda: landing_of_model(model, params, opts, modes).result.max_stress,
-        "taxiing": lambda: taxi_of_model(model, params, opts, modes,
-                                         keep_stress=False).result.max_stress,
-        "gust": lambda: gust_of_model(model, params, opts, modes).discrete.max_stress,
-    }
-    out: dict[str, float | int] = {"model_and_modes_ms": round(1e3 * setup, 2)}
-    total_wall = total_cpu = 0.0
-    for name, run_case in cases.items():
-        run_case()  # warm caches
+    out: dict[str, float | int] = {}
+    for label, analyses in (("all", None), ("landing", ["landing"]), ("taxiing", ["taxiing"]),
+                            ("gust", ["gust"]), ("no_loads", ["trim", "flutter"])):
+        fw.analyze(problem, analyses=analyses)  # warm caches
         walls, cpus = [], []
         for _ in range(REPEATS):
             w0, c0 = time.perf_counter(), time.process_time()
-            run_case()
+            fw.analyze(problem, analyses=analyses)
             walls.append(time.perf_counter() - w0)
             cpus.append(time.process_time() - c0)
-        out[f"{name}_wall_ms"] = round(1e3 * min(walls), 2)
-        out[f"{name}_cpu_ms"] = round(1e3 * min(cpus), 2)
-        total_wall += min(walls)
-        total_cpu += min(cpus)
-    out["three_cases_wall_ms"] = round(1e3 * total_wall, 2)
-    out["three_cases_cpu_ms"] = round(1e3 * total_cpu, 2)
+        out[f"one_{label}_wall_ms_median"] = round(1e3 * float(np.median(walls)), 2)
+        out[f"one_{label}_wall_ms_min"] = round(1e3 * float(np.min(walls)), 2)
+        out[f"one_{label}_cpu_ms_median"] = round(1e3 * float(np.median(cpus)), 2)
     out["repeats"] = REPEATS
     return out
 
@@ -91,6 +71,9 @@ def _measure_batch(b: int) -> dict[str, float | int]:
     fw.analyze(problem, x=x, params=params, analyses=["modal"])
     modal = time.perf_counter() - w0
     out: dict[str, float | int] = {"batch_samples": b, "batch_modal_seconds": round(modal, 2)}
+    w0 = time.perf_counter()
+    fw.analyze(problem, x=x, params=params)
+    out[f"batch_{b}_all_analyses_seconds"] = round(time.perf_counter() - w0, 2)
     total = 0.0
     for case in ("landing", "taxiing", "gust"):
         w0 = time.perf_counter()
@@ -99,7 +82,7 @@ def _measure_batch(b: int) -> dict[str, float | int]:
         out[f"batch_{case}_seconds"] = round(wall, 2)
         out[f"batch_{case}_ms_per_sample"] = round(1e3 * wall / b, 3)
         total += wall
-    out[f"batch_{b}_seconds"] = round(total, 2)
+    out[f"batch_{b}_three_cases_seconds"] = round(total, 2)
     return out
 
 
@@ -155,9 +138,9 @@ def run() -> dict[str, float | int | str]:
         figures.update({f"blas1_{k}": v for k, v in child.items() if k != "repeats"})
     else:
         figures["blas1_error"] = proc.stderr.strip().splitlines()[-1] if proc.stderr else "failed"
-    figures["target_ms"] = 50
+    figures["one_all_target_ms"] = 30
     figures.update(_measure_batch(int(os.environ.get("LOADS_BATCH", BATCH))))
-    figures["batch_target_seconds"] = 10
+    figures["batch_all_analyses_target_seconds"] = 15
     return figures
 
 
