@@ -87,27 +87,53 @@ class KernelModel:
                               workers=self.workers)
 
 
+#: Parameters one value of which serves a whole batch: one runway profile is rolled over by
+#: every sample (fuzzywing.analysis.runway) and the taxi run has one time grid
+#: (fuzzywing.analysis.taxiing.system), so they cannot vary from sample to sample.
+BATCH_SHARED = ("options.runway.", "taxi.time_step")
+
+
+def _batch_shared(key: str) -> bool:
+    return any(key == s or (s.endswith(".") and key.startswith(s)) for s in BATCH_SHARED)
+
+
 def uncertain_parameters(problem: Problem, which: str | Sequence[str]) -> tuple[str, ...]:
     """The parameter keys a study treats as uncertain.
 
     ``"listed"``: those declared in the file's ``[uncertainty.quantities]``; ``"all"``: every
-    scalar parameter with a non-zero spread; ``"none"``; or an explicit sequence of keys.
+    scalar parameter with a non-zero spread but those of :data:`BATCH_SHARED`, which keep their
+    nominal values; ``"none"``; or an explicit sequence of keys.
+
+    Raises
+    ------
+    FuzzyWingError
+        For an unknown key, or a key of :data:`BATCH_SHARED` named explicitly or listed.
     """
     if isinstance(which, str):
         if which == "none":
             return ()
         if which == "listed":
             listed = problem.raw.get("uncertainty", {}).get("quantities", {})
-            return tuple(k for k in problem.params if k in listed)
-        if which == "all":
+            keys = tuple(k for k in problem.params if k in listed)
+        elif which == "all":
             return tuple(k for k, p in problem.params.items()
-                         if p.fuzzy is not None and p.fuzzy.upper > p.fuzzy.lower)
-        raise FuzzyWingError(f"uncertain={which!r}: expected 'listed', 'all', 'none' or keys")
-    unknown = [k for k in which if k not in problem.params]
+                         if p.fuzzy is not None and p.fuzzy.upper > p.fuzzy.lower
+                         and not _batch_shared(k))
+        else:
+            raise FuzzyWingError(f"uncertain={which!r}: expected 'listed', 'all', 'none' or "
+                                 f"keys")
+    else:
+        keys = tuple(which)
+    unknown = [k for k in keys if k not in problem.params]
     if unknown:
         raise FuzzyWingError(f"uncertain parameter {unknown[0]!r} is not a parameter of "
                              f"{problem.name}")
-    return tuple(which)
+    shared = [k for k in keys if _batch_shared(k)]
+    if shared:
+        raise FuzzyWingError(f"uncertain parameter {shared[0]!r} cannot vary between the "
+                             f"samples of a study: one value serves every sample of a batch "
+                             f"(one runway, one taxi time grid)")
+    return keys
 
 
 def fuzzy_number(spec: FuzzySpec) -> TrapezoidalFuzzy:
