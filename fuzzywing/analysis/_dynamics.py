@@ -30,6 +30,7 @@ __all__ = [
     "batch_param",
     "batch_size",
     "expm_small",
+    "gear_modal_data",
     "half_airplane_mass",
     "linear_recursion",
     "max_stress",
@@ -123,6 +124,24 @@ def modal_data(name: str, value: Any, batch: int, n: int, *, positive: bool = Fa
         raise DomainError(f"{name} must be > 0 (a zero frequency means zero stiffness)",
                           quantity=name)
     return arr
+
+
+def gear_modal_data(omega: Any, coupling: Any, gear_shape: Any, batch: int
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The wing's modal data of a gear case, checked: ``(omega, coupling, gear_shape)`` (B, n).
+
+    ``omega`` None means a rigid airplane (n = 0); a missing coupling or gear shape is zero.
+    Frequencies [rad/s] must be positive, modal participations [kg^(1/2)] and mode values at
+    the gear [m per unit modal coordinate] finite (see :func:`modal_data`).
+    """
+    n = 0 if omega is None else np.shape(omega)[-1]
+    if not n:
+        empty = np.zeros((batch, 0))
+        return empty, empty, empty
+    om = modal_data("omega", omega, batch, n, positive=True)
+    cp = modal_data("coupling", np.zeros(n) if coupling is None else coupling, batch, n)
+    phi = modal_data("gear_shape", np.zeros(n) if gear_shape is None else gear_shape, batch, n)
+    return om, cp, phi
 
 
 def rigid_modal_mass(total_mass: np.ndarray, coupling: np.ndarray) -> np.ndarray:

@@ -46,7 +46,7 @@ from fuzzywing.analysis._dynamics import (
     StressRecovery,
     batch_param,
     batch_size,
-    modal_data,
+    gear_modal_data,
     rigid_modal_mass,
     stress_history,
 )
@@ -226,12 +226,7 @@ def landing_response(
     if np.any(np.abs(theta) >= 0.5 * np.pi):
         raise DomainError("strut_inclination must lie in (-90, 90) degrees",
                           quantity="strut_inclination")
-    if n:
-        om = modal_data("omega", omega, b, n, positive=True)
-        cp = modal_data("coupling", np.zeros(n) if coupling is None else coupling, b, n)
-        phi = modal_data("gear_shape", np.zeros(n) if gear_shape is None else gear_shape, b, n)
-    else:
-        om = cp = phi = np.zeros((b, 0))
+    om, cp, phi = gear_modal_data(omega, coupling, gear_shape, b)
     mg = rigid_modal_mass(m, cp)
     bvec = np.concatenate([np.ones((b, 1)), phi], axis=1)
     mg = mg + mu[:, None, None] * np.einsum("bi,bj->bij", bvec, bvec)

@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from fuzzywing.analysis._dynamics import batch_param, batch_size, modal_data
+from fuzzywing.analysis._dynamics import batch_param, batch_size, gear_modal_data
 from fuzzywing.exceptions import DomainError
 from fuzzywing.units import G0
 
@@ -294,12 +294,7 @@ def assemble(*, airframe_mass: Any, main: GearData, nose: GearData, speed: Any,
     h = _shared_scalar("time_step", time_step)
     if h <= 0.0:
         raise DomainError(f"time_step must be > 0, got {h:g}", quantity="time_step")
-    if n:
-        om = modal_data("omega", omega, b, n, positive=True)
-        cp = modal_data("coupling", np.zeros(n) if coupling is None else coupling, b, n)
-        phi = modal_data("gear_shape", np.zeros(n) if gear_shape is None else gear_shape, b, n)
-    else:
-        om = cp = phi = np.zeros((b, 0))
+    om, cp, phi = gear_modal_data(omega, coupling, gear_shape, b)
     if np.any(np.einsum("bi,bi->b", cp, cp) >= mass):
         raise DomainError("airframe_mass must exceed the wing's modal participation sum(L_i^2)",
                           quantity="airframe_mass")
