@@ -450,6 +450,16 @@ def _inputs(problem: Problem, x: Any, params: Mapping[str, Any] | None,
     return problem, np.broadcast_to(xs, (batch, xs.shape[1])), pvals, prepared
 
 
+def _located(problem: Problem, where: str, exc: DomainError) -> DomainError:
+    """``exc`` with the problem (name and file) and the model or analysis that raised it.
+
+    An input that only an analysis can find wrong (a quantity derived from the design, a
+    combination of parameters) is still reported against the input the user gave.
+    """
+    return DomainError(f"{problem.name} ({problem.source}), {where}: {exc}",
+                       quantity=exc.quantity)
+
+
 def analysis_context(problem: Problem, x: Any = None, params: Mapping[str, Any] | None = None,
                      *, options: Mapping[str, Any] | None = None) -> AnalysisContext:
     """The structural model and analysis context of designs ``x``, as :func:`analyze` makes them.
@@ -522,10 +532,16 @@ def analyze(problem: Problem, x: Any = None, params: Mapping[str, Any] | None = 
         sl = slice(start, min(start + int(chunk_size), batch))
         sub = pvals if (sl.start == 0 and sl.stop == batch) else \
             pvals.chunk(sl, sl.stop - sl.start)
-        model = build_model(problem, xs[sl], sub)
+        try:
+            model = build_model(problem, xs[sl], sub)
+        except DomainError as exc:
+            raise _located(problem, "the structural model", exc) from exc
         ctx = AnalysisContext(problem, model, xs[sl], sub, problem.options, keep=kept)
         for n in names:
-            out = ANALYSES[n].func(ctx)
+            try:
+                out = ANALYSES[n].func(ctx)
+            except DomainError as exc:
+                raise _located(problem, f"the {n} analysis", exc) from exc
             ctx.results.update(out)
         pieces.append(ctx.results)
     values = pieces[0] if len(pieces) == 1 else \

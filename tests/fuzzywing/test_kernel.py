@@ -224,3 +224,16 @@ def test_keep_of_an_analysis_not_run_or_of_many_chunks_is_an_error(problem):
     with pytest.raises(DomainError, match="chunk"):
         fw.analyze(problem, np.tile(problem.design.x0, (3, 1)), analyses=("flutter",),
                    keep=("flutter",), chunk_size=2)
+
+
+def test_an_error_found_inside_the_kernel_names_the_problem_and_where():
+    # a design only the structural model finds wrong: the message once said only "T must be
+    # positive and finite, found -0.12192 (SI)"
+    from fuzzywing import analyze, load_problem
+    from fuzzywing.exceptions import DomainError
+
+    p = load_problem("example1")
+    with pytest.raises(DomainError, match=r"^example1 \(.*example1\.toml\), the structural "
+                                          r"model: T must be positive") as info:
+        analyze(p, x=[-0.12192, 5.7])
+    assert info.value.quantity == "T"
