@@ -67,6 +67,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("fuzzywing: interrupted", file=sys.stderr)
         return 130
+    except MemoryError as exc:
+        # the analyses check their sizes before allocating; this is the last line of defence
+        if args.verbose:
+            traceback.print_exc()
+        print(f"fuzzywing: error: out of memory ({exc or 'MemoryError'}); the input asks for "
+              f"more than this machine has", file=sys.stderr)
+        return EXIT_USAGE
     except Exception as exc:
         if not _is_input_error(exc):
             raise

@@ -55,6 +55,12 @@ class GustResult:
     max_stress: np.ndarray
 
 
+#: Most time steps of one sample's discrete gust. The examples take a few thousand; the limit
+#: keeps a design far outside its bounds (a very stiff or very slender wing) from asking for
+#: tens of GiB of history before anything is computed.
+MAX_GUST_STEPS = 2_000_000
+
+
 def one_minus_cosine_gust(s: np.ndarray, u_max: np.ndarray | float, length: np.ndarray | float
                           ) -> np.ndarray:
     """Gust velocity ``(U/2)(1 - cos(2 pi s / L_g))`` [m/s] for ``0 <= s <= L_g``, else 0.
@@ -129,6 +135,13 @@ def discrete_gust_response(model: GustModel, *, speed: float | np.ndarray,
         counts = np.full(b, int(n_out))
     if np.any(counts < 3):
         raise DomainError("n_out must be at least 3", quantity="n_out")
+    if np.any(counts > MAX_GUST_STEPS):
+        k = int(np.argmax(counts))
+        raise DomainError(f"the discrete gust of sample {k} needs {int(counts[k]):,} time steps "
+                          f"(its highest mode, {float(om[k].max()):.4g} rad/s, against a "
+                          f"gust passage of {float(lg[k] / v[k]):.4g} s), more than the limit "
+                          f"of {MAX_GUST_STEPS:,}: the design or data lie far outside the "
+                          f"model's range", quantity="gust")
     dt = dur / (counts - 1)
     n_out = int(counts.max())
     t = dt[:, None] * np.arange(n_out)[None, :]  # (B, k)

@@ -27,13 +27,17 @@ from fuzzywing.analysis.landing.stepping import (
     bisect,
     hermite,
 )
+from fuzzywing.exceptions import DomainError
 
-__all__ = ["H_OMEGA", "SUB_BATCH", "Integration", "integrate", "steps_per_output"]
+__all__ = ["H_OMEGA", "MAX_STEPS", "SUB_BATCH", "Integration", "integrate", "steps_per_output"]
 
 #: Largest ``h * omega_max`` of a sample's RK4 step: the smooth-part error of classical RK4 is
 #: ``O((h omega)^4)`` per unit time, ~1e-8 relative here (checked against ``solve_ivp`` at
 #: ``rtol = 1e-10`` in the tests).
 H_OMEGA = 0.03
+#: Most RK4 steps of one sample (the examples take 600): a guard against a design far outside
+#: its bounds asking for an unbounded integration before anything is computed.
+MAX_STEPS = 2_000_000
 #: Samples integrated together at most (the step histories kept for the peak search are
 #: ``(steps, SUB_BATCH)`` arrays).
 SUB_BATCH = 512
@@ -86,8 +90,15 @@ def steps_per_output(mg: np.ndarray, om: np.ndarray, bvec: np.ndarray, alpha: np
     kmat += k_tire[:, None, None] * np.einsum("bi,bj->bij", bvec, bvec)
     w2 = np.linalg.eigvals(np.linalg.solve(mg, kmat)).real.max(axis=1)
     om_max = np.sqrt(np.maximum(w2, 0.0))
-    m_sub = np.ceil(duration * om_max / ((k_out - 1) * H_OMEGA))
-    return np.maximum(m_sub, 1.0).astype(int)
+    m_sub = np.maximum(np.ceil(duration * om_max / ((k_out - 1) * H_OMEGA)), 1.0)
+    if np.any(m_sub * (k_out - 1) > MAX_STEPS):
+        k = int(np.argmax(m_sub))
+        raise DomainError(f"the landing of sample {k} needs {int(m_sub[k] * (k_out - 1)):,} RK4 "
+                          f"steps (highest frequency on the tire {float(om_max[k]):.4g} rad/s "
+                          f"over {float(duration[k]):.4g} s), more than the limit of "
+                          f"{MAX_STEPS:,}: the design or data lie far outside the model's "
+                          f"range", quantity="landing")
+    return m_sub.astype(int)
 
 
 def integrate(mg: np.ndarray, om: np.ndarray, zeta: np.ndarray, bvec: np.ndarray,

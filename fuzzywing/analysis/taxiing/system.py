@@ -24,6 +24,7 @@ import numpy as np
 
 from fuzzywing.analysis._dynamics import batch_param, batch_size, gear_modal_data
 from fuzzywing.exceptions import DomainError
+from fuzzywing.schema import MAX_TAXI_STEPS
 from fuzzywing.units import G0
 
 __all__ = [
@@ -337,4 +338,11 @@ def assemble(*, airframe_mass: Any, main: GearData, nose: GearData, speed: Any,
                                          slowest_locked_frequency(system))
     dur = batch_param("duration", duration, b, positive=True)
     steps = np.ceil(dur / h - 1e-9).astype(int)
+    if np.any(steps > MAX_TAXI_STEPS):
+        k = int(np.argmax(steps))
+        raise DomainError(f"the taxi run of sample {k} needs {int(steps[k]):,} time steps of "
+                          f"{h:g} s ({float(dur[k]):.4g} s), more than the limit of "
+                          f"{MAX_TAXI_STEPS:,}: its slowest mode on the tires sets the settling "
+                          f"time, so the design or data lie far outside the model's range",
+                          quantity="duration")
     return replace(system, steps=np.maximum(steps, 1))

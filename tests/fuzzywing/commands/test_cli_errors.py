@@ -85,3 +85,11 @@ def test_a_closed_pipe_ends_quietly():
     proc.stderr.close()
     assert proc.wait(timeout=120) == EXIT_BROKEN_PIPE
     assert "Traceback" not in err and "BrokenPipe" not in err, err
+
+
+@pytest.mark.parametrize("x,what", [("C=0.001", "discrete gust of sample 0 needs"),
+                                    ("T=1e10", "discrete gust of sample 0 needs")])
+def test_a_design_far_outside_its_bounds_stops_before_allocating(capsys, x, what):
+    # with --outside-bounds these once asked numpy for 52 and 42 GiB of gust history
+    _one_line_error(capsys, ["analyze", "example1", "--x", x, "--outside-bounds"], what,
+                    "limit of 2,000,000")
