@@ -293,3 +293,70 @@ def test_intervals_cover_95_percent_over_many_seeds(name, estimate, truth, dist)
     # interval is conservative (>= 95 % by construction)
     cov = _coverage(estimate, truth, 400, 4000, dist, seed0=50_000)
     assert 0.935 <= cov <= 0.965, (name, cov)
+
+
+def _two_outputs(n=400, seed=9):
+    """A run whose model returns a (n, 3) output and a scalar one, from two inputs."""
+    def model(x):
+        cols = np.stack([x["a"], 2.0 * x["a"] + x["b"], x["b"] ** 2], axis=1)
+        return {"y": cols, "z": x["a"] - x["b"]}
+
+    return MonteCarlo(n=n, seed=seed).run(model, {"a": stats.norm(1.0, 0.5),
+                                                  "b": stats.uniform(0.0, 2.0)})
+
+
+def test_estimates_of_a_vector_output_are_per_column_and_name_their_confidence():
+    # the estimators reduce over the samples only (axis 0), column by column; compared with
+    # numpy applied to each column alone, at a confidence other than the default
+    res = _two_outputs()
+    y = res.outputs["y"]
+    n = y.shape[0]
+    z90 = 1.6448536269514722  # the standard normal's 95 % point (tables)
+    mean = res.mean("y", confidence=0.9)
+    std = res.std("y", confidence=0.9)
+    med = res.quantile(0.5, "y", confidence=0.9)
+    assert mean.confidence == std.confidence == med.confidence == 0.9
+    for j in range(3):
+        col = y[:, j]
+        s = col.std(ddof=1)
+        assert mean.estimate[j] == pytest.approx(col.mean(), rel=1e-13)
+        assert mean.stderr[j] == pytest.approx(s / math.sqrt(n), rel=1e-12)
+        assert mean.ci.hi[j] - mean.ci.lo[j] == pytest.approx(2 * z90 * s / math.sqrt(n),
+                                                              rel=1e-10)
+        m4 = np.mean((col - col.mean()) ** 4)
+        assert std.estimate[j] == pytest.approx(s, rel=1e-13)
+        assert std.stderr[j] == pytest.approx(math.sqrt((m4 - s**4) / (4 * n * s**2)),
+                                              rel=1e-12)
+        assert med.estimate[j] == pytest.approx(np.quantile(col, 0.5), rel=1e-13)
+        # the order-statistic interval's ranks at 90 %: Binomial(n, 0.5) quantiles
+        srt = np.sort(col)
+        lo = int(stats.binom.ppf(0.05, n, 0.5))
+        hi = int(stats.binom.ppf(0.95, n, 0.5)) + 1
+        assert med.ci.lo[j] == srt[lo - 1] and med.ci.hi[j] == srt[hi - 1]
+        assert med.stderr[j] == pytest.approx((srt[hi - 1] - srt[lo - 1]) / (2 * z90),
+                                              rel=1e-12)
+    # with two outputs the name is needed, and each name gives its own output
+    with pytest.raises(InputError, match="name the output"):
+        res.mean()
+    assert float(res.mean("z").estimate) == pytest.approx(res.outputs["z"].mean(), rel=1e-13)
+
+
+def test_quantile_levels_at_the_ends_and_beyond():
+    res = _two_outputs(n=50)
+    z = res.outputs["z"]
+    assert float(res.quantile(0.0, "z").estimate) == z.min()
+    assert float(res.quantile(1.0, "z").estimate) == z.max()
+    # at the ends the interval reaches the extreme order statistic
+    assert float(res.quantile(1.0, "z").ci.hi) == z.max()
+    assert float(res.quantile(0.0, "z").ci.lo) == z.min()
+    for q in (-0.01, 1.01, 2.0):
+        with pytest.raises(InputError, match=r"quantile level must lie in \[0, 1\]"):
+            res.quantile(q, "z")
+
+
+def test_std_of_a_constant_output_has_zero_error():
+    res = MonteCarlo(n=30, seed=2).run(lambda x: {"c": 0.0 * x["a"] + 3.0},
+                                       {"a": stats.uniform(0.0, 1.0)})
+    est = res.std("c")
+    assert float(est.estimate) == 0.0 and float(est.stderr) == 0.0
+    assert float(est.ci.lo) == 0.0 and float(est.ci.hi) == 0.0
