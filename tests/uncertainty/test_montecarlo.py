@@ -360,3 +360,62 @@ def test_std_of_a_constant_output_has_zero_error():
     est = res.std("c")
     assert float(est.estimate) == 0.0 and float(est.stderr) == 0.0
     assert float(est.ci.lo) == 0.0 and float(est.ci.hi) == 0.0
+
+
+def test_probability_estimate_and_interval_at_a_stated_confidence():
+    res = _two_outputs(n=300, seed=4)
+    k = int(np.count_nonzero(res.outputs["z"] > 0.0))
+    for method, reference in (("wilson", wilson_interval),
+                              ("clopper-pearson", clopper_pearson_interval)):
+        p = res.probability(lambda s: s["z"] > 0.0, method=method, confidence=0.9)
+        assert (p.k, p.n, p.confidence, p.method) == (k, 300, 0.9, method)
+        assert p.estimate == k / 300
+        assert (float(p.ci.lo), float(p.ci.hi)) == pytest.approx(reference(k, 300, 0.9),
+                                                                 abs=1e-15)
+    with pytest.raises(UnknownNameError, match="unknown probability interval method 'exact'"):
+        res.probability(lambda s: s["z"] > 0.0, method="exact")
+
+
+def test_inputs_and_outputs_by_name_and_the_errors_that_name_them():
+    res = _two_outputs(n=100, seed=6)
+    # an input is an output of the sampling too: its mean is the sample's
+    assert float(res.mean("a").estimate) == pytest.approx(res.inputs["a"].mean(), rel=1e-13)
+    with pytest.raises(UnknownNameError, match=r"unknown output 'w'; available: a, b, y, z"):
+        res.mean("w")
+    with pytest.raises(InputError, match=r"name the output: there are several \(y, z\)"):
+        res.std()
+    for c in (0.0, 1.0, 1.5, -0.2):
+        with pytest.raises(InputError, match=r"confidence must lie in \(0, 1\)"):
+            res.mean("z", confidence=c)
+
+
+def test_the_non_finite_error_names_the_output_and_the_way_out():
+    from uncertainty import ModelOutputError
+
+    def model(x):
+        y = x["a"].copy()
+        y[:3] = np.inf
+        return {"stress": y}
+
+    res = MonteCarlo(n=20, seed=1).run(model, {"a": stats.uniform(0, 1)})
+    with pytest.raises(ModelOutputError, match=r"output 'stress' is not finite in 3 of its 20 "
+                                               r"samples \(first: 0, 1, 2\).*asked for$"):
+        res.mean("stress")
+    with pytest.raises(ModelOutputError, match="output 'stress'.*pass allow_nonfinite=True if "
+                                               "the predicate decides for them$"):
+        res.probability(lambda s: s["stress"] > 0.5)
+
+
+def test_non_finite_samples_of_a_vector_output_are_counted_by_sample():
+    # a (n, 3) output with NaN in some entries of 7 samples: 7 samples, the first five listed
+    from uncertainty import ModelOutputError
+
+    def model(x):
+        y = np.stack([x["a"], x["a"] ** 2, -x["a"]], axis=1)
+        y[[2, 4, 5, 8, 9, 11, 13], [0, 1, 2, 0, 1, 2, 1]] = np.nan
+        return {"y": y}
+
+    res = MonteCarlo(n=20, seed=3).run(model, {"a": stats.uniform(0, 1)})
+    with pytest.raises(ModelOutputError, match=r"not finite in 7 of its 20 samples \(first: 2, "
+                                               r"4, 5, 8, 9\);"):
+        res.std("y")
