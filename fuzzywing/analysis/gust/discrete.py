@@ -6,7 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fuzzywing.analysis._dynamics import StressRecovery, batch_param, max_stress, stress_history
+from fuzzywing.analysis._dynamics import StressRecovery, batch_param, stress_history
+from fuzzywing.analysis._numerics import max_stress
 from fuzzywing.analysis.gust.hold import _hold_response
 from fuzzywing.analysis.gust.model import GustModel, _delay_groups, _stacked_eig
 from fuzzywing.exceptions import DomainError
@@ -111,7 +112,7 @@ def discrete_gust_response(model: GustModel, *, speed: float | np.ndarray,
     keep_stress : bool
         Return the stress history; if false (and ``stress`` is a callable), only its maximum
         is found, exactly, by the bounded search of
-        :func:`~fuzzywing.analysis._dynamics.max_stress`, and ``stress`` is ``None``.
+        :func:`~fuzzywing.analysis._numerics.max_stress`, and ``stress`` is ``None``.
 
     """
     b = model.a.shape[0]

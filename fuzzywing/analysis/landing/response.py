@@ -50,7 +50,7 @@ from fuzzywing.analysis._dynamics import (
     rigid_modal_mass,
     stress_history,
 )
-from fuzzywing.analysis._dynamics import max_stress as _max_stress
+from fuzzywing.analysis._numerics import max_stress as _max_stress
 from fuzzywing.analysis.landing.integrator import integrate, steps_per_output
 from fuzzywing.exceptions import DomainError
 from fuzzywing.units import G0
@@ -196,7 +196,7 @@ def landing_response(
     keep_stress : bool
         Form the stress history. Without it, ``stress`` is empty (B, 0) and the maximum stress of
         a callable recovery is found by the exact bounded search of
-        :func:`~fuzzywing.analysis._dynamics.max_stress` (the same value from few evaluations).
+        :func:`~fuzzywing.analysis._numerics.max_stress` (the same value from few evaluations).
 
     Returns
     -------

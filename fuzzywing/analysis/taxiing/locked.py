@@ -7,7 +7,7 @@ state ``s = (x, x')`` and the runway elevations ``u = (r_main, r_nose)``. With `
 diag(lambda) V^-1`` the eigen-coordinates ``xi = V^-1 s`` obey the scalar recursions
 ``xi_{k+1} = lambda xi_k + V^-1 B_h (u_k + u_{k+1})``; of a complex-conjugate pair one
 coordinate is kept (the states are real), as in
-:func:`~fuzzywing.analysis._dynamics.linear_recursion`.
+:func:`~fuzzywing.analysis._numerics.linear_recursion`.
 
 The outputs (the airframe DOFs, the tire force increments ``k_i (r_i - c_i . x)`` and the oleo
 force increments ``m_i c_i . x'' - f_ti`` that the locked strut must transmit) are a fixed

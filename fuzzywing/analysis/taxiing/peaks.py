@@ -3,7 +3,7 @@
 A principal stress magnitude of a linear stress recovery is a seminorm ``s`` of the modal
 state, so for any direction ``d`` and number ``a``
 ``s(q) <= min(sum_i |q_i| s(phi_i), |a| s(d) + sum_i |q_i - a d_i| s(phi_i))``
-(:func:`seminorm_bound`, the argument of :func:`~fuzzywing.analysis._dynamics.max_stress`).
+(:func:`seminorm_bound`, the argument of :func:`~fuzzywing.analysis._numerics.max_stress`).
 Only states whose bound exceeds a lower bound of the peak (an exact stress already evaluated)
 can raise it: they are collected as :class:`Candidates` and evaluated largest bound first
 until the bound of the next is below the best value found. The result is exact, not an

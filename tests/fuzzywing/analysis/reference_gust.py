@@ -6,8 +6,8 @@ here so that the tests compare two independent routes through the same model:
 
 * the discrete gust of one sample: its delay groups by ``numpy.unique``, its own time grid, the
   first-order-hold matrices from one matrix exponential of the augmented matrix
-  (:func:`~fuzzywing.analysis._dynamics.expm_small`) and the recursion by ``lfilter`` on the
-  eigen-coordinates of the step matrix (:func:`~fuzzywing.analysis._dynamics.linear_recursion`),
+  (:func:`~fuzzywing.analysis._numerics.expm_small`) and the recursion by ``lfilter`` on the
+  eigen-coordinates of the step matrix (:func:`~fuzzywing.analysis._numerics.linear_recursion`),
   or the plain state recursion where the step matrix is not safely diagonalizable;
 * the frequency response of one sample: a linear solve ``(i omega I - A) s = B f_g`` at every
   frequency, and ``A_bar`` by ``numpy.trapezoid``.
@@ -27,7 +27,7 @@ from unittest import mock
 
 import numpy as np
 
-from fuzzywing.analysis._dynamics import expm_small, linear_recursion
+from fuzzywing.analysis._numerics import expm_small, linear_recursion
 from fuzzywing.analysis.gust import (
     GustModel,
     gust_model,

@@ -7,7 +7,7 @@ check it is compared against:
 
 * :func:`locked_solution`: the trapezoidal rule of one sample's locked system, diagonalized and
   run by ``scipy.signal.lfilter`` per eigen-coordinate over every step
-  (:func:`fuzzywing.analysis._dynamics.linear_recursion`), with the accelerations of the
+  (:func:`fuzzywing.analysis._numerics.linear_recursion`), with the accelerations of the
   equations of motion;
 * :func:`reference_taxi`: every sample assembled alone (a batch of one: its own duration and
   steps), the locked solution kept where its oleo forces stay within the friction limits and its
@@ -23,7 +23,8 @@ from typing import Any
 
 import numpy as np
 
-from fuzzywing.analysis._dynamics import batch_size, linear_recursion, stress_history
+from fuzzywing.analysis._dynamics import batch_size, stress_history
+from fuzzywing.analysis._numerics import linear_recursion
 from fuzzywing.analysis.taxiing import GearData
 from fuzzywing.analysis.taxiing.stepwise import stepwise_run
 from fuzzywing.analysis.taxiing.system import TaxiSystem, assemble, trapezoid

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from reference_gust import SPEED, delay_groups, foh_response, random_gust_model
 
-from fuzzywing.analysis._dynamics import expm_small
+from fuzzywing.analysis._numerics import expm_small
 from fuzzywing.analysis.gust import one_minus_cosine_gust
 from fuzzywing.analysis.gust.hold import _hold_response, _phi, _stacked_expm
 from fuzzywing.analysis.gust.model import _delay_groups, _stacked_eig

@@ -162,7 +162,7 @@ def test_example1_taxi_over_the_stochastic_runway():
 
 
 def test_linear_recursion_matches_the_plain_loop():
-    from fuzzywing.analysis._dynamics import linear_recursion
+    from fuzzywing.analysis._numerics import linear_recursion
 
     rng = np.random.default_rng(2)
     a = rng.normal(size=(6, 6))
@@ -182,7 +182,8 @@ def test_bounded_max_stress_search_is_exact():
     # the Example 1 beam's stress of a 5-mode taxi history: the bounded search returns exactly
     # the maximum of the full history while evaluating few of its times
     from fuzzywing import load_problem
-    from fuzzywing.analysis._dynamics import max_stress, modal_basis, stress_history
+    from fuzzywing.analysis._dynamics import modal_basis, stress_history
+    from fuzzywing.analysis._numerics import max_stress
     from fuzzywing.kernel import _params
     from fuzzywing.structure import build_model
 
