@@ -8,8 +8,6 @@ from typing import Any
 
 import numpy as np
 
-import optim
-import uncertainty
 from fuzzywing.exceptions import FuzzyWingError
 
 __all__ = ["StudyOptions", "StudyOptionsError"]
@@ -120,7 +118,11 @@ class StudyOptions:
             raise StudyOptionsError(f"option seed={self.seed!r} must be a whole number >= 0 "
                                     "(numpy's seed sequence takes no negative seeds)")
         # the names of the lower packages' registries, checked here so that a misspelt name
-        # fails before any analysis runs, as a study option naming the choices
+        # fails before any analysis runs, as a study option naming the choices (imported
+        # here: the CLI's parser builds StudyOptions for its defaults and need not load them)
+        import optim
+        import uncertainty
+
         if self.propagation not in uncertainty.available_methods():
             raise StudyOptionsError(f"option propagation={self.propagation!r} is not one of "
                                     f"{', '.join(uncertainty.available_methods())}")
