@@ -7,7 +7,7 @@ import math
 import mpmath
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from uncertainty import Interval, IntervalDomainError, IntervalError
@@ -126,18 +126,25 @@ def test_minimum_maximum_enclose(xp, yq):
     assert encloses(np.maximum(x, y), max(mp(p), mp(q)))
 
 
+@example(xp=(Interval(0.0, 150000.375), 0.0), yq=(Interval(0.0, 2.2250738585e-313), 0.0),
+         op="mul")
 @settings(max_examples=200, deadline=None)
 @given(interval_and_point(), interval_and_point(), st.sampled_from(sorted(BINARY)))
 def test_binary_ops_are_tight(xp, yq, op):
     # A single-use expression's exact range is attained at the corners; our bounds may lie
-    # outside it by the rounding of the endpoint plus the outward widening: a few ulps.
+    # outside it by the rounding of the endpoint (half an ulp), the outward widening
+    # t = eps |v| + tiny (eps |v| < 2 ulp(v), since ulp(v) > eps |v| / 2; tiny is one ulp of
+    # the lowest binade) and the rounding of v + t (half an ulp): 3 ulps plus tiny, which is
+    # 4 ulps in the lowest binade (a product of 3.3e-308 went out by 3.2 ulps, so the former
+    # bound of 3 ulps was too tight there)
     (x, _), (y, _) = xp, yq
     f_iv, f_mp = BINARY[op]
     corners = [f_mp(mp(a), mp(b)) for a in (x.lo, x.hi) for b in (y.lo, y.hi)]
     r = f_iv(x, y)
     lo_ex, hi_ex = min(corners), max(corners)
-    assert mp(r.lo) >= lo_ex - 3 * ulp(lo_ex)
-    assert mp(r.hi) <= hi_ex + 3 * ulp(hi_ex)
+    tiny = mp(float(np.finfo(np.float64).smallest_subnormal))
+    assert mp(r.lo) >= lo_ex - 3 * ulp(lo_ex) - tiny
+    assert mp(r.hi) <= hi_ex + 3 * ulp(hi_ex) + tiny
 
 
 @settings(max_examples=200, deadline=None)
