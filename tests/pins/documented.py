@@ -9,7 +9,8 @@ labels, option names). ``tests/pins/values.json`` holds the pinned values,
 rewrites ``values.json`` and the doc tables between the markers ``<!-- pins:GROUP -->`` and
 ``<!-- /pins:GROUP -->`` (docs/pins.md).
 
-The kernel groups go through the public API (:func:`fuzzywing.load_problem`,
+The kernel groups go through the public API (:func:`fuzzywing.load_problem`, and for a
+changed ``[geometry]`` :func:`fuzzywing.problem.problem_from_text` on a problem file's text,
 :func:`fuzzywing.analyze`, and for the model-level quantities
 :func:`fuzzywing.kernel.analysis_context` and the :class:`StructuralModel` interface); the
 study groups read the stored study outputs in ``docs/results/`` (written by
@@ -33,6 +34,7 @@ from scipy.optimize import brentq
 import fuzzywing
 from fuzzywing.analysis.taxiing import taxi_of_model
 from fuzzywing.kernel import analysis_context
+from fuzzywing.problem import problem_from_text
 from fuzzywing.report import ROWS, TIDY_COLUMNS
 from fuzzywing.units import G0, from_si, parse_quantity, to_si
 
@@ -666,6 +668,227 @@ def example2_optimum() -> Values:
     for name in ("tip_deflection", "root_aoa", "stress_steady", "flutter_mach"):
         out[name] = _paper(r, name)
     out["flutter_mach_undamped"] = _paper(r0, "flutter_mach")
+    return out
+
+
+# -- docs/example2.md, "Which mode is the torsion mode; Concorde's proportions" ------------------
+
+#: The line of example2.toml that gives the wing Concorde's proportions, commented out there.
+_SPAN_SCALE_LINE = '# span_scale = "0.781"'
+#: Concorde's aspect ratio at Table 3's area: span_scale = sqrt(1.823 / 2.991), as printed.
+_CONCORDE = "0.781"
+#: The half wing outboard of Concorde's fuselage side: span_scale 0.797, as printed.
+_FUSELAGE_SIDE = "0.797"
+#: Both identification rules: omega_1 the lowest bending-like mode, omega_2 the lowest
+#: torsion-like one (heave or twist share at least ``SHARE_THRESHOLD``).
+_BOTH_RULES = {"frequency_1_mode": "bending", "frequency_2_mode": "torsion"}
+
+
+@cache
+def _example2_scaled(span_scale: str | None) -> fuzzywing.Problem:
+    """Example 2 (None), or the text of ``example2.toml`` with its ``span_scale`` line set.
+
+    The problem is built from the text (:func:`fuzzywing.problem.problem_from_text`): the
+    commented line ``# span_scale = "0.781"`` of ``[geometry]`` replaced by
+    ``span_scale = "<span_scale>"``; no file is written.
+    """
+    p = _problem("example2")
+    if span_scale is None:
+        return p
+    if p.text.count(_SPAN_SCALE_LINE) != 1:
+        raise ValueError(f"example2.toml does not hold the line {_SPAN_SCALE_LINE!r} once")
+    return problem_from_text(p.text.replace(_SPAN_SCALE_LINE, f'span_scale = "{span_scale}"'),
+                             source=f"example2.toml with span_scale = {span_scale}")
+
+
+def _torsion_selection(problem: fuzzywing.Problem, params: Mapping[str, float] | None = None,
+                       ) -> tuple[fuzzywing.Response, Any]:
+    """The modal analysis under both rules and its mode selection (``ModeSelection``).
+
+    The tables state that the bending rule picks mode 1 in every case; a case where it does
+    not is an error here, not a silently different column.
+    """
+    r = fuzzywing.analyze(problem, params=params, options=_BOTH_RULES, analyses=("modal",),
+                          keep=("modal",))
+    selection = r.objects["modal"]
+    if int(selection.index[0, 0]) != 0:
+        raise ValueError(f"the bending rule picks mode {int(selection.index[0, 0]) + 1}, not "
+                         f"mode 1, on {problem.source}")
+    return r, selection
+
+
+#: The planforms of the mode-share table: key, span_scale (None: the file's planform).
+_SHARE_PLANFORMS = (("todays", None), ("concorde", _CONCORDE))
+#: The modes of the mode-share table (``frequency_mode_search``, the modes the rules search).
+_SHARE_MODES = 4
+
+
+def _render_example2_mode_shares(v: Mapping[str, Value]) -> str:
+    rows = []
+    for i in range(1, _SHARE_MODES + 1):
+        omegas = " / ".join(_fixed(v[f"{k}.mode_{i}.omega"], 3) for k, _ in _SHARE_PLANFORMS)
+        shares = []
+        for k, _ in _SHARE_PLANFORMS:
+            twist = _fixed(v[f"{k}.mode_{i}.twist"], 3)
+            torsion = int(v[f"{k}.torsion_mode"]) == i - 1
+            shares.append(f"{_fixed(v[f'{k}.mode_{i}.heave'], 3)} / {_bold(twist, torsion)}")
+        rows.append([str(i), omegas, *shares])
+    return _table(["mode", "omega [rad/s], today's / Concorde's", "today's planform",
+                   f"Concorde's proportions (`span_scale = {_CONCORDE}`)"], rows)
+
+
+@_group("example2_mode_shares", "docs/example2.md",
+        "Shares at Table 4's initial design (heave / twist; today's and Concorde's planform)",
+        _render_example2_mode_shares)
+def example2_mode_shares() -> Values:
+    """Frequencies [rad/s] and heave and twist shares of the four lowest modes.
+
+    At Table 4's initial design, level 0, the file's depth ratio, on today's planform and with
+    Concorde's proportions; ``*.torsion_mode`` the 0-based mode that the torsion rule picks
+    (bold in the table).
+    """
+    # feeds docs/example2.md, "Which mode is the torsion mode; Concorde's proportions": the
+    # table "Shares at Table 4's initial design"
+    out: Values = {}
+    for key, span_scale in _SHARE_PLANFORMS:
+        p = _example2_scaled(span_scale)
+        search = int(p.options["frequency_mode_search"])
+        if search != _SHARE_MODES:
+            raise ValueError(f"frequency_mode_search is {search}, the table has {_SHARE_MODES} "
+                             f"modes")
+        _, selection = _torsion_selection(p)
+        omega = analysis_context(p).model.modes(_SHARE_MODES).omega[0]  # rad/s, SI and paper's
+        for i in range(_SHARE_MODES):
+            out[f"{key}.mode_{i + 1}.omega"] = float(omega[i])
+            out[f"{key}.mode_{i + 1}.heave"] = float(selection.shares.heave[0, i])
+            out[f"{key}.mode_{i + 1}.twist"] = float(selection.shares.twist[0, i])
+        out[f"{key}.torsion_mode"] = int(selection.index[0, 1])
+    return out
+
+
+#: The rows of the span-scale table: key, span_scale, the printed label.
+_SPAN_SCALES = (("concorde", _CONCORDE, f"{_CONCORDE} (Concorde's aspect ratio)"),
+                ("fuselage_side", _FUSELAGE_SIDE,
+                 f"{_FUSELAGE_SIDE} (outboard of the fuselage side)"))
+
+
+def _render_example2_span_scales(v: Mapping[str, Value]) -> str:
+    rows = [[label, _fixed(v[f"{k}.omega_1"], 2),
+             f"{_fixed(v[f'{k}.omega_torsion'], 2)} ({int(v[f'{k}.torsion_mode']) + 1})",
+             _fixed(v[f"{k}.tip_deflection"], 2), _fixed(v[f"{k}.root_aoa"], 3)]
+            for k, _, label in _SPAN_SCALES]
+    return _table(["`span_scale`", "omega_1 [rad/s]", "torsion mode [rad/s] (mode)", "tip [in]",
+                   "alpha_0 [deg]"], rows)
+
+
+@_group("example2_span_scales", "docs/example2.md",
+        "Concorde's proportions: span_scale 0.781 beside 0.797 (the fuselage side)",
+        _render_example2_span_scales)
+def example2_span_scales() -> Values:
+    """omega_1 and the torsion mode [rad/s], tip [in], alpha_0 [deg] at two span scales.
+
+    Table 4's initial design, level 0, the file's depth ratio; ``*.torsion_mode`` the 0-based
+    mode that the torsion rule picks.
+    """
+    # feeds docs/example2.md, "Concorde's proportions": the table of the two span scales
+    out: Values = {}
+    for key, span_scale, _ in _SPAN_SCALES:
+        p = _example2_scaled(span_scale)
+        r, selection = _torsion_selection(p)
+        trim = fuzzywing.analyze(p, analyses=("trim",))
+        out[f"{key}.omega_1"] = _paper(r, "frequencies", 0)
+        out[f"{key}.omega_torsion"] = _paper(r, "frequencies", 1)
+        out[f"{key}.torsion_mode"] = int(selection.index[0, 1])
+        out[f"{key}.tip_deflection"] = _paper(trim, "tip_deflection")
+        out[f"{key}.root_aoa"] = _paper(trim, "root_aoa")
+    return out
+
+
+#: The rows of the planform table: key, span_scale (None: the file's), the rule whose omega_2
+#: the depth ratio is recalibrated for (None: the file's depth ratio), the printed planform.
+_PLANFORM_ROWS: tuple[tuple[str, str | None, str | None, str], ...] = (
+    ("todays.file", None, None, "today's (AR 2.99)"),
+    ("todays.torsion", None, "torsion", "today's"),
+    ("concorde.file", _CONCORDE, None, "Concorde's (AR 1.82)"),
+    ("concorde.second", _CONCORDE, "second", "Concorde's"),
+    ("concorde.torsion", _CONCORDE, "torsion", "Concorde's"),
+)
+#: The bracket of the recalibrated depth ratios (the frequencies grow with the depth).
+_DEPTH_BRACKET = (0.005, 0.05)
+
+
+def _calibration_target(problem: fuzzywing.Problem) -> float:
+    """The geometric mean [rad/s] of Table 4's midpoints of omega_1 and omega_2 (12.907)."""
+    mids = [0.5 * sum(problem.paper.initial[f"frequency_{i}"]) for i in (1, 2)]
+    return math.sqrt(mids[0] * mids[1])
+
+
+def _recalibrated_depth(problem: fuzzywing.Problem, rule: str) -> float:
+    """The depth ratio at which the geometric mean of omega_1 and omega_2 under ``rule`` (and
+    the bending rule for omega_1) is Table 4's, :func:`_calibration_target` (Brent's method)."""
+    target = _calibration_target(problem)
+    options = {"frequency_1_mode": "bending", "frequency_2_mode": rule}
+
+    def excess(depth: float) -> float:
+        r = fuzzywing.analyze(problem, params={"geometry.depth_ratio": depth}, options=options,
+                              analyses=("modal",))
+        omega = r.in_paper_units("frequencies")[0]
+        return math.sqrt(float(omega[0]) * float(omega[1])) - target
+
+    return float(brentq(excess, *_DEPTH_BRACKET, xtol=1e-12))
+
+
+def _render_example2_planform(v: Mapping[str, Value]) -> str:
+    rows = []
+    for key, _, rule, label in _PLANFORM_ROWS:
+        w1, w2, wt = (v[f"{key}.{n}"] for n in ("omega_1", "omega_2_second", "omega_2_torsion"))
+        source = "file" if rule is None else f'for `"{rule}"`'
+        rows.append([label, f"{_fixed(v[f'{key}.depth_ratio'], 4)} ({source})",
+                     _fixed(w1, 3), _fixed(w2, 3),
+                     f"{_fixed(wt, 3)} ({int(v[f'{key}.torsion_mode']) + 1}, "
+                     f"{_fixed(v[f'{key}.torsion_twist'], 2)})",
+                     f"{_fixed(w2 / w1, 2)} / {_fixed(wt / w1, 2)}",
+                     _fixed(v[f"{key}.tip_deflection"], 2), _fixed(v[f"{key}.root_aoa"], 3),
+                     _thousands(v[f"{key}.stress_steady"]), _fixed(v[f"{key}.flutter_mach"], 3)])
+    rows.append(["Table 4", "", "7.4455-7.4696", "22.3271-22.3514 (torsional)", "", "3.0",
+                 "63.7075-64.2415", "9.3046-9.3108", "27,089-27,634", "not printed (bound 1.89)"])
+    return _table(["planform", "depth ratio", "omega_1", 'omega_2, `"second"`',
+                   'omega_2, `"torsion"` (mode, twist share)',
+                   "omega_2/omega_1 (second / torsion)", "tip [in]", "alpha_0 [deg]",
+                   "sigma_s [psi]", "M_F"], rows)
+
+
+@_group("example2_planform", "docs/example2.md",
+        "Both rules on both planforms, at the file's and at recalibrated depth ratios",
+        _render_example2_planform, slow=True)
+def example2_planform() -> Values:
+    """Frequencies [rad/s] under both rules, tip [in], alpha_0 [deg], sigma_s [psi], M_F.
+
+    At Table 4's initial design, level 0, on today's planform and with Concorde's proportions,
+    at the file's depth ratio or at one recalibrated (Brent's method) so that the geometric
+    mean of omega_1 and the rule's omega_2 is Table 4's; ``*.depth_ratio`` the depth used,
+    ``*.torsion_mode`` (0-based) and ``*.torsion_twist`` the mode that the torsion rule picks
+    and its twist share. The root-finds take seconds: the group is slow.
+    """
+    # feeds docs/example2.md, "Which mode is the torsion mode; Concorde's proportions": the
+    # planform table (both rules, the file's and the recalibrated depth ratios)
+    out: Values = {}
+    for key, span_scale, rule, _ in _PLANFORM_ROWS:
+        p = _example2_scaled(span_scale)
+        depth = p.value("geometry.depth_ratio") if rule is None else \
+            _recalibrated_depth(p, rule)
+        params = {"geometry.depth_ratio": depth}
+        r = fuzzywing.analyze(p, params=params, analyses=_STATIC)
+        rt, selection = _torsion_selection(p, params)
+        torsion = int(selection.index[0, 1])
+        out[f"{key}.depth_ratio"] = float(depth)
+        out[f"{key}.omega_1"] = _paper(r, "frequencies", 0)
+        out[f"{key}.omega_2_second"] = _paper(r, "frequencies", 1)
+        out[f"{key}.omega_2_torsion"] = _paper(rt, "frequencies", 1)
+        out[f"{key}.torsion_mode"] = torsion
+        out[f"{key}.torsion_twist"] = float(selection.shares.twist[0, torsion])
+        for name in ("tip_deflection", "root_aoa", "stress_steady", "flutter_mach"):
+            out[f"{key}.{name}"] = _paper(r, name)
     return out
 
 
