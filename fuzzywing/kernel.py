@@ -286,7 +286,9 @@ class _BatchParams(Mapping[str, np.ndarray]):
     """Every parameter as an array (B,): given ones as passed, nominal ones made on access.
 
     List-valued data (polylines of the FE wing) are returned as stored, without a batch axis.
-    The nominal scalars of a batch are rows of one (n_scalar, B) array, made on first access.
+    The nominal scalars of a batch are rows of one (n_scalar, B) array, made on first access;
+    each row is handed out as the same array every time (the analyses read the parameters
+    many times over).
     """
 
     def __init__(self, arrays: dict[str, np.ndarray], prepared: _Prepared, batch: int,
@@ -296,10 +298,12 @@ class _BatchParams(Mapping[str, np.ndarray]):
         self._batch = batch
         self._block: np.ndarray | None = None
         self._keys = keys
+        self._out = dict(arrays)  # every array handed out so far, by key
 
     def __getitem__(self, key: str) -> np.ndarray:
-        if key in self._arrays:
-            return self._arrays[key]
+        out = self._out.get(key)
+        if out is not None:
+            return out
         prep = self._prepared
         row = prep.rows.get(key)
         if row is None:
@@ -307,7 +311,8 @@ class _BatchParams(Mapping[str, np.ndarray]):
         if self._block is None:
             self._block = np.empty((prep.values.size, self._batch))
             self._block[...] = prep.values[:, None]
-        return self._block[row]
+        out = self._out[key] = self._block[row]
+        return out
 
     def __iter__(self) -> Any:
         return iter(self._keys)
@@ -334,23 +339,41 @@ def _constraints(values: Mapping[str, np.ndarray], params: _BatchParams,
     if given:  # the limits passed as parameters come first, in the order of the parameters
         first = [lim for k in given for lim in limits if lim[1] == k]
         limits = (*first, *(lim for lim in limits if lim[1] not in given))
-    out: dict[str, np.ndarray] = {}
+    one = params._batch == 1  # a batch of one: the same formulas on Python floats
+    out: dict[str, Any] = {}
     for name, key, form, i in limits:
-        bound = np.asarray(params[key], float)
         if form in ("lower", "upper"):
-            if "frequencies" not in values:
+            freq = values.get("frequencies")
+            if freq is None or i >= freq.shape[1]:
                 continue
-            freq = values["frequencies"]
-            if i >= freq.shape[1]:
-                continue
-            w = freq[:, i]
-            out[name] = bound / w - 1.0 if form == "lower" else w / bound - 1.0
+            r = freq[:, i]
         elif form == "flutter":
-            if "flutter_mach" in values:
-                out[name] = bound / _flutter_mach_bound(values, options) - 1.0
-        elif name in values:
-            out[name] = np.asarray(values[name], float) / bound - 1.0
+            if "flutter_mach" not in values:
+                continue
+            r = _flutter_mach_bound(values, options)
+        else:
+            value = values.get(name)
+            if value is None:
+                continue
+            r = np.asarray(value, float)
+        bound = np.asarray(params[key], float)
+        if one and r.size == 1 and bound.size == 1:
+            bf, rf = bound.item(), r.item()
+            # zero, infinite or NaN: numpy's result and warning, as for a batch
+            if bf != 0.0 and rf != 0.0 and math.isfinite(bf) and math.isfinite(rf):
+                out[name] = np.array([_ratio_constraint(form, bf, rf)])
+                continue
+        out[name] = _ratio_constraint(form, bound, r)
     return out
+
+
+def _ratio_constraint(form: str, bound: Any, r: Any) -> Any:
+    """``g`` of a limit of form ``form`` (:class:`_Prepared`) with bound ``bound`` on ``r``.
+
+    ``bound / r - 1`` for a lower bound (a frequency's, the flutter Mach number's), else
+    ``r / bound - 1``; arrays or floats.
+    """
+    return bound / r - 1.0 if form in ("lower", "flutter") else r / bound - 1.0
 
 
 def _flutter_mach_bound(values: Mapping[str, np.ndarray], options: Mapping[str, Any]
@@ -380,9 +403,27 @@ def registered_responses() -> dict[str, str]:
     number, a flag, a count, a status code, a mode index), which an analysis may register as
     ``"dimensionless"`` too.
     """
+    return dict(_registered_units())
+
+
+#: :func:`registered_responses` of the registry's entries, and the units by unit system of
+#: the responses of a set of names (:func:`response_units`), remembered while the registry
+#: holds the same entries (registering an analysis replaces its entry).
+_UNITS_CACHE: dict[Any, Any] = {}
+
+
+def _registered_units() -> dict[str, str]:
+    """:func:`registered_responses`, shared between calls (the caller does not change it)."""
     _load_analyses()
-    return {name: compact_unit(unit) for analysis in ANALYSES.values()
-            for name, unit in analysis.responses.items()}
+    entries = tuple(ANALYSES.values())
+    cached = _UNITS_CACHE.get(None)
+    if cached is None or cached[0] != entries:
+        _UNITS_CACHE.clear()
+        units = {name: compact_unit(unit) for analysis in entries
+                 for name, unit in analysis.responses.items()}
+        cached = _UNITS_CACHE[None] = (entries, units)
+    units_out: dict[str, str] = cached[1]
+    return units_out
 
 
 def response_units(names: Iterable[str], system: str) -> tuple[dict[str, str], dict[str, str]]:
@@ -402,9 +443,14 @@ def response_units(names: Iterable[str], system: str) -> tuple[dict[str, str], d
         (:func:`fuzzywing.units.display_unit`), pint syntax; ``""`` for a pure number and for
         a name no analysis registers.
     """
-    registered = registered_responses()
-    si = {name: registered.get(name, "") for name in names}
-    return si, {name: display_unit(unit, system) for name, unit in si.items()}
+    registered = _registered_units()  # clears the remembered units when the registry changed
+    key = (tuple(names), system)
+    cached = _UNITS_CACHE.get(key)
+    if cached is None:
+        si = {name: registered.get(name, "") for name in key[0]}
+        cached = _UNITS_CACHE[key] = (si, {name: display_unit(unit, system)
+                                           for name, unit in si.items()})
+    return dict(cached[0]), dict(cached[1])
 
 
 # -- the kernel ------------------------------------------------------------------------------------
@@ -458,7 +504,12 @@ def _inputs(problem: Problem, x: Any, params: Mapping[str, Any] | None,
     pvals, batch = _params(problem, params, xs.shape[0], prepared)
     if xs.shape[0] not in (1, batch):
         raise DomainError(f"x has {xs.shape[0]} samples but params have {batch}", quantity="x")
-    return problem, np.broadcast_to(xs, (batch, xs.shape[1])), pvals, prepared
+    if xs.shape[0] != batch:  # one design for a batch of parameter samples
+        xs = np.broadcast_to(xs, (batch, xs.shape[1]))
+    else:  # read-only, as the broadcast view is: the analyses do not write into the designs
+        xs = xs.view()
+        xs.flags.writeable = False
+    return problem, xs, pvals, prepared
 
 
 def _located(problem: Problem, where: str, exc: DomainError) -> DomainError:
@@ -481,6 +532,37 @@ def analysis_context(problem: Problem, x: Any = None, params: Mapping[str, Any] 
     """
     problem, xs, pvals, _ = _inputs(problem, x, params, options)
     return AnalysisContext(problem, build_model(problem, xs, pvals), xs, pvals, problem.options)
+
+
+def _analyses_to_run(analyses: Iterable[str] | None, model: str) -> list[str]:
+    """:func:`analysis_order` of ``analyses`` for ``model``, each checked to apply to it.
+
+    Remembered by the names asked for while the registry holds the same entries.
+
+    Raises
+    ------
+    UnknownNameError
+        For an analysis that is not registered or does not apply to ``model``.
+
+    """
+    _load_analyses()
+    wanted = None if analyses is None else tuple(analyses)
+    entries = tuple(ANALYSES.values())
+    key = ("order", wanted, model)
+    cached = _ORDER_CACHE.get(key)
+    if cached is not None and cached[0] == entries:
+        return list(cached[1])
+    names = analysis_order(wanted, model)
+    for n in names:
+        if not ANALYSES[n].applies_to(model):
+            raise UnknownNameError(f"analysis for model {model!r}", n,
+                                   [a for a, e in ANALYSES.items() if e.applies_to(model)])
+    _ORDER_CACHE[key] = (entries, tuple(names))
+    return names
+
+
+#: :func:`_analyses_to_run` by its arguments, with the registry's entries it was made from.
+_ORDER_CACHE: dict[Any, tuple[tuple[Any, ...], tuple[str, ...]]] = {}
 
 
 def analyze(problem: Problem, x: Any = None, params: Mapping[str, Any] | None = None, *,
@@ -525,14 +607,9 @@ def analyze(problem: Problem, x: Any = None, params: Mapping[str, Any] | None = 
     """
     problem, xs, pvals, prepared = _inputs(problem, x, params, options)
     batch = xs.shape[0]
-    names = analysis_order(analyses, problem.model)
-    for n in names:
-        if not ANALYSES[n].applies_to(problem.model):
-            raise UnknownNameError(f"analysis for model {problem.model!r}", n,
-                                   [a for a, e in ANALYSES.items()
-                                    if e.applies_to(problem.model)])
+    names = _analyses_to_run(analyses, problem.model)
     kept = frozenset(keep)
-    for n in sorted(kept - set(names)):
+    for n in sorted(kept - set(names)) if kept else ():
         raise UnknownNameError("analysis to keep (not among those run)", n, names)
     if kept and batch > chunk_size:
         raise DomainError(f"keep= returns the analysis objects of one chunk; the batch has "

@@ -65,20 +65,32 @@ def thickness_coefficients(order: int, gamma: Any) -> tuple[Any, ...]:
     if order not in PISTON_ORDERS:
         raise DomainError(f"piston theory order must be one of {PISTON_ORDERS}, found {order!r}",
                           quantity="piston_order")
-    return (1.0, 0.5 * (gamma + 1.0), 0.25 * (gamma + 1.0))[:order]
+    if order == 1:
+        return (1.0,)
+    if order == 2:
+        return 1.0, 0.5 * (gamma + 1.0)
+    return 1.0, 0.5 * (gamma + 1.0), 0.25 * (gamma + 1.0)
+
+
+def _column(value: np.ndarray | float) -> np.ndarray | float:
+    """A Python float as it is (one sample's factor), else an array with a trailing axis."""
+    if isinstance(value, float):
+        return value
+    v = np.asarray(value, float)
+    return v[..., None] if v.ndim else v
 
 
 def thickness_factor(thickness_slope: np.ndarray, mach: np.ndarray | float, order: int,
                      gamma: float | np.ndarray) -> np.ndarray:
     """Return the factor ``phi`` of the linearised pressure at each point [-]."""
-    m = np.asarray(mach, float)
-    m = m[..., None] if m.ndim else m
-    g = np.asarray(gamma, float)
-    g = g[..., None] if g.ndim else g
-    phi = np.ones_like(thickness_slope * m)
+    m, g = _column(mach), _column(gamma)
     coeffs = thickness_coefficients(order, g)
-    for k in range(1, order):
-        phi = phi + coeffs[k] * (m * thickness_slope) ** k
+    if order == 1:
+        return np.ones_like(thickness_slope * m)
+    mg = m * thickness_slope
+    phi = 1.0 + coeffs[1] * mg  # the sum from 1, term by term
+    if order == 3:
+        phi = phi + coeffs[2] * mg**2
     return phi
 
 
@@ -121,9 +133,12 @@ def steady_force_coefficients(surface: AeroSurface, mach: np.ndarray | float, rh
     iterations of a trim.
     """
     phi = thickness_factor(surface.thickness_slope, mach, order, gamma)
-    m = np.asarray(mach, float)
-    m = m[:, None] if m.ndim else m
-    return -2.0 * (rho * a**2)[:, None] * m * phi * surface.area
+    if isinstance(rho, float) and isinstance(a, float) and isinstance(mach, float):
+        scale: np.ndarray | float = -2.0 * (rho * (a * a)) * mach  # one sample: floats
+    else:
+        m = np.asarray(mach, float)
+        scale = -2.0 * (rho * a**2)[:, None] * (m[:, None] if m.ndim else m)
+    return scale * phi * surface.area
 
 
 def nonlinear_pressure_jump(thickness_slope: np.ndarray, v: np.ndarray, mach: float, a: float,
@@ -179,11 +194,14 @@ class PistonMatrices:
 def generalized_matrices(surface: AeroSurface, w: np.ndarray, wx: np.ndarray, order: int,
                          gamma: np.ndarray | float) -> PistonMatrices:
     """Project piston theory on shapes with ``w``, ``wx`` (B, P, n) at the surface points."""
-    g = np.asarray(gamma, float)
-    g = g[:, None] if g.ndim else g
-    weights = [ck * surface.area * surface.thickness_slope**k
-               for k, ck in enumerate(thickness_coefficients(order, g))]
-    wk = np.stack(weights, axis=1)  # (B, K, P)
-    wt = np.swapaxes(w, 1, 2)[:, None]  # (B, 1, n, P)
+    g = _column(gamma)  # a float as it is (one sample), else a column (B, 1)
+    coeffs = thickness_coefficients(order, g)
+    area, slope = surface.area, surface.thickness_slope
+    # the weights c_k A_p g_p'^k, (B, K, P), written in place; the first is the area itself
+    wk = np.empty((area.shape[0], order, area.shape[-1]))
+    wk[:, 0] = area
+    for k in range(1, order):
+        np.multiply(coeffs[k] * area, slope if k == 1 else slope**k, out=wk[:, k])
+    wt = w.swapaxes(1, 2)[:, None]  # (B, 1, n, P)
     weighted = wt * wk[:, :, None, :]  # (B, K, n, P)
     return PistonMatrices(np.matmul(weighted, wx[:, None]), np.matmul(weighted, w[:, None]))

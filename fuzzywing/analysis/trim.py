@@ -137,17 +137,55 @@ class TrimResult:
         return "; ".join(parts)
 
 
+def _num(value: Any) -> Any:
+    """A Python float as it is (one sample's value, :class:`_SampleFloats`), else an array."""
+    return value if isinstance(value, float) else np.asarray(value, float)
+
+
+def _sample_float(value: Any) -> Any:
+    """A value of one element (an array (1,) or a number) as a Python float, else as it is."""
+    if isinstance(value, float):
+        return value
+    v = np.asarray(value, float)
+    return v.item() if v.size == 1 else value
+
+
+class _SampleFloats(Mapping[str, float]):
+    """The parameters of a batch of one sample as Python floats.
+
+    The scalar formulas below (:func:`load_factor`, :func:`additional_mass`) read their
+    values through :func:`_num`, so the same formulas evaluate on these floats, without the
+    per-operation cost of arrays of one element, and give the same numbers.
+    """
+
+    def __init__(self, params: Mapping[str, np.ndarray]) -> None:
+        self._params = params
+
+    def __getitem__(self, key: str) -> float:
+        value: float = np.asarray(self._params[key], float).item()
+        return value
+
+    def __contains__(self, key: object) -> bool:
+        return key in self._params
+
+    def __iter__(self) -> Any:
+        return iter(self._params)
+
+    def __len__(self) -> int:
+        return len(self._params)
+
+
 def additional_mass(params: Mapping[str, np.ndarray], reading: str = "slug") -> np.ndarray:
     """Fuselage, engines and fuel of Table 1 as a mass [kg] under ``reading``.
 
     ``"slug"``: the printed numbers are masses in slugs (the problem file stores them as lbf,
     as printed); ``"weight"``: they are weights in lbf.
     """
-    total = sum(np.asarray(params[k], float) for k in _ADDITIONAL if k in params)
+    total = sum(_num(params[k]) for k in _ADDITIONAL if k in params)
     if reading == "slug":
-        return np.asarray(total) / LBF * SLUG
+        return _num(total) / LBF * SLUG
     if reading == "weight":
-        return np.asarray(total) / G0
+        return _num(total) / G0
     raise UnknownNameError("additional-mass reading", reading, ["slug", "weight"])
 
 
@@ -158,24 +196,44 @@ def gross_weight(model: StructuralModel, params: Mapping[str, np.ndarray],
     ``masses.gross_weight`` when the problem states it; otherwise two half wings (structure and
     attached masses) plus the additional masses of ``[masses]``.
     """
+    return _gross_weight(model.structural_mass, model.attached_mass, model.batch, params,
+                         options)
+
+
+def _gross_weight(structural: Any, attached: Any, batch: int, params: Mapping[str, Any],
+                  options: Mapping[str, Any]) -> Any:
+    """:func:`gross_weight` of the half wing's masses, arrays (B,) or one sample's floats."""
     if "masses.gross_weight" in params:
         return np.broadcast_to(np.asarray(params["masses.gross_weight"], float),
-                               (model.batch,)).copy()
-    wings = 2.0 * (model.structural_mass + model.attached_mass)
+                               (batch,)).copy()
+    wings = 2.0 * (structural + attached)
     extra = additional_mass(params, str(options["additional_masses"]))
     return (wings + extra) * G0
 
 
 def load_factor(params: Mapping[str, np.ndarray], options: Mapping[str, Any]) -> np.ndarray:
     """Load factor ``n`` of the pull-up: ``1 + pullup`` (default) or ``pullup``."""
-    pull = np.asarray(params["flight.pullup"], float)
+    pull = _num(params["flight.pullup"])
     return pull + 1.0 if bool(options["load_factor_includes_1g"]) else pull
 
 
 def required_lift(model: StructuralModel, params: Mapping[str, np.ndarray],
                   options: Mapping[str, Any]) -> np.ndarray:
     """Lift of one half wing in the pull-up, ``n W / 2`` [N], shape (B,)."""
-    return 0.5 * load_factor(params, options) * gross_weight(model, params, options)
+    if model.batch == 1:  # one sample: the same formulas on its floats
+        sample = _SampleFloats(params)
+        lift = _required_lift(model.structural_mass.item(), model.attached_mass.item(), 1,
+                              sample, options)
+        return np.asarray(lift, float).reshape(1)
+    return _required_lift(model.structural_mass, model.attached_mass, model.batch, params,
+                          options)
+
+
+def _required_lift(structural: Any, attached: Any, batch: int, params: Mapping[str, Any],
+                   options: Mapping[str, Any]) -> Any:
+    """:func:`required_lift` of the half wing's masses, arrays (B,) or one sample's floats."""
+    return 0.5 * load_factor(params, options) * _gross_weight(structural, attached, batch,
+                                                              params, options)
 
 
 def tip_leading_edge(model: StructuralModel) -> tuple[np.ndarray, np.ndarray]:
@@ -283,14 +341,15 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
         raise UnknownNameError("tip deflection", tip, list(TIP_DEFLECTIONS))
     b = model.batch
     surf = model.surface
-
+    if b == 1:  # one sample: its air data as floats for the scalar factors (the same products)
+        mach, rho, a, gamma = (_sample_float(v) for v in (mach, rho, a, gamma))
     coef2 = steady_force_coefficients(surf, mach, rho, a, order, gamma)
     coef = coef2[:, :, None]
 
     def aero(wx: np.ndarray) -> np.ndarray:
         return coef * wx
 
-    f_alpha = aero(-np.ones((b, surf.n_points, 1)))  # unit nose-up root angle: dw/dx = -1
+    f_alpha = -coef  # unit nose-up root angle: dw/dx = -1, so f = -c (B, P, 1)
     rhs = [model.point_loads(f_alpha)]
     if inertia_accel is not None:
         rhs.append(model.inertia_loads(inertia_accel)[:, :, None])
@@ -305,7 +364,8 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
         raise UnknownNameError("trim method", method, ["auto", "model", "direct", "iterate"])
     if method == "model" and solver is None:
         raise UnknownNameError("trim method", method, ["auto", "direct", "iterate"])
-    status = np.full(b, TRIMMED)
+    status = np.empty(b, int)
+    status[:] = TRIMMED
     nit = 0
     if rigid:
         u = model.static_solve(load)
@@ -328,19 +388,19 @@ def trim(model: StructuralModel, lift: np.ndarray, rho: np.ndarray, a: np.ndarra
             status[idx] = np.where(sign > 0, TRIMMED, DIVERGED)
     wx = model.point_slope(u)
     # lift of the deformation of each column, (B, 1 or 2); none on a rigid wing
-    elastic = np.zeros((b, u.shape[2])) if rigid else aero(wx).sum(axis=1)
-    rigid_lift = f_alpha.sum(axis=(1, 2))
+    elastic = np.zeros((b, u.shape[2])) if rigid else np.add.reduce(aero(wx), axis=1)
+    rigid_lift = np.add.reduce(f_alpha, axis=(1, 2))
     lift_alpha = rigid_lift + elastic[:, 0]
-    lift_inertia = elastic[:, 1] if u.shape[2] > 1 else np.zeros(b)
     with np.errstate(divide="ignore", invalid="ignore"):
-        alpha = (lift - lift_inertia) / lift_alpha
+        # without inertia relief there is no lift of the relief to subtract (lift - 0 is lift)
+        alpha = (lift - elastic[:, 1] if u.shape[2] > 1 else lift) / lift_alpha
         fraction = rigid_lift / lift_alpha
     # below divergence the elastic lift per unit root angle is positive; where it is not, no
     # nose-up root angle produces the required lift
     status[(status == TRIMMED) & ~(lift_alpha > 0)] = NO_TRIM
     state = alpha[:, None] * u[:, :, 0] + (u[:, :, 1] if u.shape[2] > 1 else 0.0)
     bad = status != TRIMMED
-    if bad.any():
+    if np.count_nonzero(bad):
         alpha[bad] = np.nan
         state[bad] = np.nan
     if tip == "elastic":
@@ -421,7 +481,7 @@ def trim_analysis(ctx: AnalysisContext) -> dict[str, np.ndarray]:
                gamma=air.gamma, inertia_accel=n * G0 if relief else None,
                tip=str(opts["tip_deflection"]))
     ctx.store["trim"] = res
-    if not res.converged.all():
+    if np.count_nonzero(res.converged) < res.converged.size:
         warnings.warn(f"trim: {res.summary()}; their trim responses are NaN", TrimWarning,
                       stacklevel=2)
     return {"root_aoa": res.root_aoa, "tip_deflection": res.tip_deflection,

@@ -127,6 +127,8 @@ class ModalResult:
         """Return the first ``n`` modes."""
         if n > self.n_modes:
             raise ValueError(f"asked for {n} modes, only {self.n_modes} computed")
+        if n == self.n_modes and len(self.labels) <= n:  # all of them: the result is immutable
+            return self
         kinds = None if self.kinds is None else self.kinds[:, :n]
         return ModalResult(self.omega[:, :n], self.shapes[:, :, :n], self.labels[:n], kinds)
 
@@ -292,6 +294,6 @@ def solve_with_det_sign(kmat: np.ndarray, rhs: np.ndarray) -> tuple[np.ndarray, 
     if info > 0:
         raise np.linalg.LinAlgError("Singular matrix")
     swaps = np.count_nonzero(piv != np.arange(piv.size))
-    sign = np.prod(np.sign(np.diagonal(lu))) * (-1.0 if swaps % 2 else 1.0)
+    sign = np.multiply.reduce(np.sign(lu.diagonal())) * (-1.0 if swaps % 2 else 1.0)
     u, _ = scipy.linalg.lapack.dgetrs(lu, piv, rhs[0])
     return u[None], np.array([sign])

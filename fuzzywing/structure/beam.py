@@ -22,6 +22,7 @@ uncoupled frequencies of the bare beam reproduce Table 2's omega_1, omega_2; doc
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from functools import lru_cache
 from typing import TYPE_CHECKING, Any
@@ -60,6 +61,8 @@ _G2 = 0.5 / np.sqrt(3.0)
 CHORD_POINTS = np.array([0.25 - 0.5 * _G2, 0.25 + 0.5 * _G2, 0.75 - 0.5 * _G2, 0.75 + 0.5 * _G2])
 CHORD_WEIGHTS = np.full(4, 0.25)
 CHORD_SIGN = np.array([1.0, 1.0, -1.0, -1.0])  # sign of the thickness slope dg/dx
+#: Arm ``x_ea - x`` of the chordwise points per unit chord (elastic axis at mid-chord).
+_CHORD_ARM = 0.5 - CHORD_POINTS
 
 
 def _check(name: str, value: np.ndarray) -> np.ndarray:
@@ -77,7 +80,7 @@ def _check_all(values: Mapping[str, Any]) -> list[np.ndarray]:
     """:func:`_check` of every value by name, with one test of them all when they pass."""
     arrays = [np.asarray(v, dtype=float) for v in values.values()]
     arrays = [a if a.ndim else a.reshape(1) for a in arrays]  # np.atleast_1d
-    flat = np.concatenate([a.ravel() for a in arrays])
+    flat = np.concatenate([a if a.ndim == 1 else a.ravel() for a in arrays])
     ok = flat > 0  # NaN compares false
     ok &= flat < np.inf
     if not ok.all():
@@ -181,6 +184,26 @@ def _apply(matrix: np.ndarray, u: np.ndarray) -> np.ndarray:
     return np.matmul(matrix, u)
 
 
+def _sample_factors(batch: int, *values: np.ndarray) -> tuple[Any, ...]:
+    """Per-sample factors (B,): one sample's as Python floats, else the arrays as they are.
+
+    A float scales an array with the same products as an array of one element, without the
+    cost of array operations on one element (one design at a time, the optimizers' case);
+    :func:`_per_sample_column` shapes either for the arrays it scales.
+    """
+    if batch == 1:
+        return tuple(v.item() for v in values)
+    return values
+
+
+def _per_sample_column(value: Any, ndim: int) -> Any:
+    """A per-sample factor for arrays of ``ndim`` axes.
+
+    A float as it is, an array (B,) as the column (B, 1, ...) of ``ndim`` axes.
+    """
+    return value if isinstance(value, float) else value.reshape((-1,) + (1,) * (ndim - 1))
+
+
 def _hermite(xi: np.ndarray, h: float) -> np.ndarray:
     """Cubic Hermite shape functions at local coordinates ``xi`` in [0, 1], shape (..., 4)."""
     return np.stack([1 - 3 * xi**2 + 2 * xi**3, h * (xi - 2 * xi**2 + xi**3),
@@ -207,10 +230,16 @@ def _interp(eta: np.ndarray, n_el: int) -> tuple[np.ndarray, np.ndarray]:
 @lru_cache(maxsize=16)
 def _mode_names(n_bending: int, n_torsion: int) -> np.ndarray:
     """Names of the candidate modes of :meth:`BeamWing.modes`: bending first, then torsion."""
-    names = np.array([f"bending {i + 1}" for i in range(n_bending)] +
-                     [f"torsion {i + 1}" for i in range(n_torsion)])
+    names = np.array(_mode_labels(n_bending, n_torsion))
     names.flags.writeable = False
     return names
+
+
+@lru_cache(maxsize=16)
+def _mode_labels(n_bending: int, n_torsion: int) -> tuple[str, ...]:
+    """:func:`_mode_names` as Python strings (the labels of a batch's common order)."""
+    return tuple([f"bending {i + 1}" for i in range(n_bending)] +
+                 [f"torsion {i + 1}" for i in range(n_torsion)])
 
 
 class BeamWing(StructuralModel):
@@ -252,7 +281,7 @@ class BeamWing(StructuralModel):
                               quantity="batch")
         c, t, span, e, g, rho, s = (v if v.shape == b else np.broadcast_to(v, b).copy()
                                     for v in checked)
-        if (s > 1.0).any():
+        if np.count_nonzero(s > 1.0):
             raise DomainError("geometry.solidity must not exceed 1", quantity="geometry.solidity")
         if int(n_elements) < 1:
             raise DomainError("beam_elements must be >= 1", quantity="beam_elements")
@@ -275,6 +304,8 @@ class BeamWing(StructuralModel):
         # D of the module docstring: physical DOFs -> unit-beam DOFs
         self._d = np.ones((self.batch, self._nb))
         self._d[:, 1::2] = span[:, None]
+        # arm x_ea - x of the chordwise points of a station, (B, 4) [m]
+        self._arm = c[:, None] * _CHORD_ARM[None, :]
         self.surface = self._surface()
         self.tip_vector = np.zeros((self.batch, self.n_dof))
         self.tip_vector[:, self._nb - 2] = 1.0
@@ -320,21 +351,23 @@ class BeamWing(StructuralModel):
             raise DomainError(f"number of modes must lie in [1, {self.n_dof}], found {n}",
                               quantity="modes")
         kb, kt = min(n, nb), min(n, nt)
-        span = self.semispan
-        wb = np.sqrt(ref["lam_b"][None, :kb] *
-                     (self.bending_stiffness / (self.mass_per_length * span**4))[:, None])
-        wt = np.sqrt(ref["lam_t"][None, :kt] *
-                     (self.torsion_stiffness / (self.polar_mass_per_length * span**2))[:, None])
+        one = self.batch == 1
+        ei, gj, mass, polar, span, span4 = _sample_factors(
+            self.batch, self.bending_stiffness, self.torsion_stiffness, self.mass_per_length,
+            self.polar_mass_per_length, self.semispan, self.semispan**4)
+        sqrt = math.sqrt if one else np.sqrt
+        wb = np.sqrt(ref["lam_b"][None, :kb] * _per_sample_column(ei / (mass * span4), 2))
+        wt = np.sqrt(ref["lam_t"][None, :kt] * _per_sample_column(gj / (polar * (span * span)), 2))
         cand = np.zeros((self.batch, self.n_dof, kb + kt))
         cand[:, :nb, :kb] = ref["phi_b"][None, :, :kb] / self._d[:, :, None] / \
-            np.sqrt(self.mass_per_length * span)[:, None, None]
-        cand[:, nb:, kb:] = ref["phi_t"][None, :, :kt] / \
-            np.sqrt(self.polar_mass_per_length * span)[:, None, None]
+            _per_sample_column(sqrt(mass * span), 3)
+        cand[:, nb:, kb:] = ref["phi_t"][None, :, :kt] / _per_sample_column(sqrt(polar * span), 3)
         omega = np.concatenate([wb, wt], axis=1)
-        order = np.argsort(omega, axis=1, kind="stable")[:, :n]
+        order = omega.argsort(axis=1, kind="stable")[:, :n]
         kinds = _mode_names(kb, kt)[order]
         same = self.batch == 1 or bool(np.all(kinds == kinds[0]))
-        labels = tuple(str(v) for v in kinds[0]) if same else ()
+        names = _mode_labels(kb, kt)
+        labels = tuple([names[i] for i in order[0].tolist()]) if same else ()
         if self.batch == 1:  # one order: plain indexing
             return ModalResult(omega[:, order[0]], cand[:, :, order[0]], labels, kinds)
         return ModalResult(np.take_along_axis(omega, order, axis=1),
@@ -389,16 +422,15 @@ class BeamWing(StructuralModel):
         """``w = h + (x_ea - x) theta`` and ``dw/dx = -theta`` at the points, (B, P, k) each."""
         h, theta = self._stations(u)
         bsz, s, k = h.shape
-        arm = (self.chord[:, None] * (0.5 - CHORD_POINTS)[None, :])  # x_ea - x, (B, 4)
-        w = h[:, :, None, :] + arm[:, None, :, None] * theta[:, :, None, :]
+        w = h[:, :, None, :] + self._arm[:, None, :, None] * theta[:, :, None, :]
         q = CHORD_POINTS.size
-        return w.reshape(bsz, s * q, k), np.repeat(-theta, q, axis=1)
+        return w.reshape(bsz, s * q, k), (-theta).repeat(q, axis=1)
 
     def point_slope(self, u: np.ndarray) -> np.ndarray:
         """``dw/dx = -theta`` at the points, (B, P, k), without the displacement."""
         theta = _apply(self._ref["nt"], u[:, self._nb:])
         q = CHORD_POINTS.size
-        return np.repeat(-theta, q, axis=1)
+        return (-theta).repeat(q, axis=1)
 
     def steady_aero_stiffness(self, coef: np.ndarray) -> np.ndarray:
         """Steady aerodynamic stiffness ``A_s`` (B, n_dof, n_dof) of point forces ``coef * dw/dx``.
@@ -426,9 +458,8 @@ class BeamWing(StructuralModel):
         """
         ref = self._ref
         c4 = coef.reshape(self.batch, -1, CHORD_POINTS.size)  # (B, S, 4), station-major
-        arm = self.chord[:, None] * (0.5 - CHORD_POINTS)[None, :]  # x_ea - x, (B, 4)
-        lift = c4.sum(axis=2)
-        moment = np.einsum("bsq,bq->bs", c4, arm)
+        lift = np.add.reduce(c4, axis=2)
+        moment = np.einsum("bsq,bq->bs", c4, self._arm)
         return (self._d[:, :, None] * _apply(ref["nw_t"], lift[:, :, None] * ref["nt"]),
                 _apply(ref["nt_t"], moment[:, :, None] * ref["nt"]))
 
@@ -443,13 +474,14 @@ class BeamWing(StructuralModel):
         """
         ref, nb, span, d = self._ref, self._nb, self.semispan, self._d
         a_bt, a_tt = self._steady_aero_blocks(coef)
-        k_tt = (self.torsion_stiffness / span)[:, None, None] * ref["kt"] + a_tt
+        gj, length, ei, span3 = _sample_factors(self.batch, self.torsion_stiffness, span,
+                                                self.bending_stiffness, span**3)
+        k_tt = _per_sample_column(gj / length, 3) * ref["kt"] + a_tt
         u_t, sign = solve_with_det_sign(k_tt, F[:, nb:])
         u = np.empty(F.shape)
         u[:, nb:] = u_t
         fb = (F[:, :nb] - np.matmul(a_bt, u_t)) / d[:, :, None]
-        u[:, :nb] = (span**3 / self.bending_stiffness)[:, None, None] / d[:, :, None] * \
-            _apply(ref["kb_inv"], fb)
+        u[:, :nb] = _per_sample_column(span3 / ei, 3) / d[:, :, None] * _apply(ref["kb_inv"], fb)
         return u, sign
 
     def point_loads(self, f: np.ndarray) -> np.ndarray:
@@ -458,9 +490,8 @@ class BeamWing(StructuralModel):
         bsz, p, k = f.shape
         q = CHORD_POINTS.size
         f4 = f.reshape(bsz, p // q, q, k)
-        arm = (self.chord[:, None] * (0.5 - CHORD_POINTS)[None, :])
-        fh = f4.sum(axis=2)
-        ft = np.einsum("bsqk,bq->bsk", f4, arm)
+        fh = np.add.reduce(f4, axis=2)
+        ft = np.einsum("bsqk,bq->bsk", f4, self._arm)
         out = np.empty((bsz, self.n_dof, k))
         out[:, :nb] = self._d[:, :, None] * _apply(ref["nw_t"], fh)
         out[:, nb:] = _apply(ref["nt_t"], ft)
@@ -483,11 +514,13 @@ class BeamWing(StructuralModel):
             rate = _apply(self._ref["twist_rate"], u[:, nb:])
         else:  # long histories: elementwise, no large matrix product (threaded BLAS)
             curv, rate = self._end_derivatives(u)
-        sigma = (self.youngs_modulus * self.section.extreme_fibre / span**2)[:, None, None] * curv
-        tau_per_rate = self.torsion_stiffness * self.section.shear_stress_per_torque() / span
-        tau = tau_per_rate[:, None, None] * rate
+        e, fibre, gj, shear, length = _sample_factors(
+            self.batch, self.youngs_modulus, self.section.extreme_fibre, self.torsion_stiffness,
+            self.section.shear_stress_per_torque(), span)
+        sigma = _per_sample_column(e * fibre / (length * length), 3) * curv
+        tau = _per_sample_column(gj * shear / length, 3) * rate
         principal = 0.5 * np.abs(sigma) + np.sqrt(0.25 * sigma**2 + tau**2)
-        return principal.max(axis=1)
+        return np.maximum.reduce(principal, axis=1)
 
     def _end_derivatives(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``w''`` and ``theta'`` of the unit beam at the element ends, (B, 2 n_el, k) each.

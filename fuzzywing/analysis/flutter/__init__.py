@@ -28,10 +28,13 @@ modes; :func:`track_modes` follows the branches across ``M`` by eigenvector corr
 :mod:`fuzzywing.analysis.flutter_table` turns them into the V-g/V-f table.
 :func:`flutter_mach_by_scan` is an independent check (a dense eigenvalue scan).
 
-A batch of one system (one design, the optimizers' case) takes the same steps; its root
-finder runs on Python floats with the Hurwitz margins from the eigenvalues by Orlando's
-formula, one LAPACK call per step instead of the ``2n`` matrix products of the characteristic
-polynomial.
+A batch of one system (one design, the optimizers' case) takes the same steps with the
+batch's evaluations, tests and updates (the scan, the hump guard, the single-crossing test,
+the halving step and the Illinois update are shared); the bookkeeping between them runs on the
+sample's Python floats, the root finder's Hurwitz margin comes from the eigenvalues by
+Orlando's formula (one LAPACK call per step instead of the ``2n`` matrix products of the
+characteristic polynomial), and its last eigenvalue decomposition, made at the located Mach
+number, gives the flutter frequency and mode.
 """
 from fuzzywing.analysis.flutter.analysis import (
     flutter_analysis,

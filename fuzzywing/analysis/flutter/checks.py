@@ -24,7 +24,7 @@ def divergence_mach(system: AeroelasticSystem, *, mach_min: float = 1.0,
     check_search_range(mach_min, mach_max, mach_step)
     grid = _grid(mach_min, mach_max, mach_step)
     b = system.batch
-    stiff = system._stiff_poly  # type: ignore[attr-defined]
+    stiff = system._stiff_poly
     dets = np.stack([np.linalg.det(system._scaled(stiff, m)) for m in grid])  # (G, B)
     bad = dets[1:] <= 0
     hit = bad.any(axis=0) & (dets[0] > 0)
@@ -36,7 +36,7 @@ def divergence_mach(system: AeroelasticSystem, *, mach_min: float = 1.0,
 
         def func(m: np.ndarray, i: np.ndarray) -> np.ndarray:
             s = sub if i.size == sub.batch else sub.take(i)
-            return np.linalg.det(s._scaled(s._stiff_poly, m))  # type: ignore[attr-defined]
+            return np.linalg.det(s._scaled(s._stiff_poly, m))
 
         ti = t[idx]
         out[idx], _ = _illinois(func, grid[ti], grid[ti + 1], dets[ti, idx],

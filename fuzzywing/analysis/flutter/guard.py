@@ -53,6 +53,16 @@ def _cubic_weights(points: int) -> np.ndarray:
     return out
 
 
+@lru_cache(maxsize=16)
+def _cubic_maps(points: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The weights of :func:`_cubic_weights` as the right factors (4, points) of products.
+
+    The first cell's, an interior cell's and the last cell's (read-only views).
+    """
+    w = _cubic_weights(points)
+    return w[1].T, w[0].T, w[2].T
+
+
 @lru_cache(maxsize=64)
 def _windows(points: int) -> np.ndarray:
     """Index (points - 3, 4) of the windows of four consecutive samples (read-only)."""
@@ -73,14 +83,14 @@ def _dip_flags(values: np.ndarray) -> np.ndarray:
     cells = s - 1
     if s < 4:
         return np.zeros(values.shape[:-1] + (cells,), bool)
-    w = _cubic_weights(7)
+    first, inner, last = _cubic_maps(7)
     # windows of four samples: cell k uses k-1..k+2, the first and the last cells the window at
     # their end of the sequence
     win = values[..., _windows(s)]  # (..., S-3, 4)
-    model = np.concatenate([win[..., :1, :] @ w[1].T, win @ w[0].T, win[..., -1:, :] @ w[2].T],
+    model = np.concatenate([win[..., :1, :] @ first, win @ inner, win[..., -1:, :] @ last],
                            axis=-2)  # (..., S-1, 7)
     ends = np.minimum(values[..., :-1], values[..., 1:])
-    low = model.min(axis=-1)
+    low = np.minimum.reduce(model, axis=-1)
     return (low < DIP_FRACTION * ends) | ~np.isfinite(low)
 
 

@@ -3,13 +3,18 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 
 import numpy as np
 import scipy.linalg.lapack
 import scipy.optimize
 
-from fuzzywing.analysis.flutter.polynomial import _charpoly, _orlando_margins, _routh
+from fuzzywing.analysis.flutter.polynomial import (
+    _charpoly,
+    _orlando_delta,
+    _orlando_margins,
+    _orlando_p0,
+    _routh,
+)
 from fuzzywing.analysis.flutter.result import FLUTTER
 from fuzzywing.analysis.flutter.system import AeroelasticSystem
 
@@ -56,7 +61,7 @@ def _evaluate(system: AeroelasticSystem, mach: np.ndarray | float, method: str,
     if method == "hurwitz":
         c = _charpoly(a)
         count, delta = _routh(c)
-        bad = np.flatnonzero(count < 0)
+        bad = (count < 0).nonzero()[0]
         if bad.size:  # the singular case of Routh's array: the same from the eigenvalues
             lam = np.linalg.eigvals(a[bad])
             count[bad] = (lam.real >= 0).sum(axis=1)
@@ -72,26 +77,57 @@ def _evaluate(system: AeroelasticSystem, mach: np.ndarray | float, method: str,
     # there, without the Hurwitz determinant's range of magnitudes
     upper = lam.imag > 0
     zeta = np.where(upper, -lam.real / np.where(upper, np.abs(lam), 1.0), 1.0)
-    div = np.linalg.det(at(system._stiff_poly))  # type: ignore[attr-defined]
+    div = np.linalg.det(at(system._stiff_poly))
     return count, zeta.prod(axis=1), div
 
 
-def _orlando_one(system: AeroelasticSystem, kind: int) -> Callable[[float], float]:
-    """The Orlando margin of kind ``kind`` of a one-system batch as a function of ``M``.
+class _OneSystem:
+    """The Orlando margins of a one-system batch as functions of ``M`` on floats.
 
-    One LAPACK ``dgeev`` call per evaluation on the matrix of :meth:`_scaled`, without numpy's
-    per-call wrapping (the root finder of a single design makes several in a row).
+    The root finder of a single design evaluates one margin several times in a row: each
+    evaluation is one LAPACK ``dgeev`` call on the matrix of
+    :meth:`AeroelasticSystem._scaled` (the same products), without numpy's per-call
+    wrapping. The last decomposition is kept (:attr:`last`): the critical root and mode at
+    the located Mach number, which is the last point evaluated, reuse it.
+
+    Attributes
+    ----------
+    last : tuple of (float, numpy.ndarray, numpy.ndarray, numpy.ndarray) or None
+        ``(mach, a, wr, wi)`` of the last evaluation: the Mach number, the scaled state matrix
+        (2n, 2n) and the real and imaginary parts of its eigenvalues.
+
     """
-    poly = system._state_poly  # type: ignore[attr-defined]
 
-    def margin(mach: float) -> float:
-        a = system._scaled(poly, mach)[0]
-        if not np.isfinite(a).all():
+    def __init__(self, system: AeroelasticSystem) -> None:
+        poly = system._state_poly  # type: ignore[attr-defined]
+        self._terms = tuple(poly[j, 0] for j in range(poly.shape[0]))
+        # the largest coefficient (NaN or inf if one is not finite) bounds the entries of the
+        # matrix: while that bound is far from overflow, the matrix needs no finiteness test
+        self._size = float(np.abs(poly).max())
+        self.last: tuple[float, np.ndarray, np.ndarray, np.ndarray] | None = None
+
+    def state(self, mach: float) -> np.ndarray:
+        """The scaled state matrix at ``mach`` (2n, 2n): Horner's rule as ``_scaled``."""
+        terms = self._terms
+        if len(terms) == 1:
+            return terms[0].copy()
+        out = terms[-1] * mach  # the copy and first product of _scaled in one
+        out += terms[-2]
+        for term in terms[-3::-1]:
+            out *= mach
+            out += term
+        return out
+
+    def margin(self, mach: float, kind: int) -> float:
+        """The Orlando margin of kind ``kind`` (``Delta_{N-1}`` or ``p(0)``) at ``mach``."""
+        a = self.state(mach)
+        bound = self._size * (1.0 + abs(mach)) ** (len(self._terms) - 1)
+        if not bound < 1e300 and not np.isfinite(a).all():
+            self.last = None
             return math.nan
         wr, wi, _, _, info = scipy.linalg.lapack.dgeev(a, compute_vl=0, compute_vr=0)
         if info > 0:
             raise np.linalg.LinAlgError("eigenvalues did not converge")
-        f, d = _orlando_margins((wr + 1j * wi)[None])
-        return float(f[0] if kind == FLUTTER else d[0])
-
-    return margin
+        self.last = (mach, a, wr, wi)
+        lam = wr + 1j * wi
+        return float(_orlando_delta(lam) if kind == FLUTTER else _orlando_p0(lam))

@@ -50,21 +50,39 @@ def _critical_root(system: AeroelasticSystem, a: np.ndarray, kind: np.ndarray) -
         out[ok] = 1j * np.sqrt(z[np.arange(b), pick].real[ok])
         todo = ~ok
     if b == 1:  # one system: LAPACK directly (the optimizers' case)
-        wr, wi, _, _, info = scipy.linalg.lapack.dgeev(a[0], compute_vl=0, compute_vr=0)
-        if info > 0:
-            raise np.linalg.LinAlgError("eigenvalues did not converge")
-        k = int(np.argmax(wr))
-        out[0] = complex(wr[k], wi[k])
+        out[0] = _rightmost(*_eigenvalues_one(a[0]))
     elif np.any(todo):
         lam = np.linalg.eigvals(a[todo])
         out[todo] = np.take_along_axis(lam, lam.real.argmax(axis=1)[:, None], axis=1)[:, 0]
     return out
 
 
+def _eigenvalues_one(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Real and imaginary parts of the eigenvalues of one matrix ``a`` (LAPACK ``dgeev``)."""
+    wr, wi, _, _, info = scipy.linalg.lapack.dgeev(a, compute_vl=0, compute_vr=0)
+    if info > 0:
+        raise np.linalg.LinAlgError("eigenvalues did not converge")
+    return wr, wi
+
+
+def _rightmost(wr: np.ndarray, wi: np.ndarray) -> complex:
+    """The eigenvalue of largest real part (the first of them), from its parts."""
+    k = int(wr.argmax())
+    return complex(wr[k], wi[k])
+
+
 @lru_cache(maxsize=8)
 def _generic_rhs(n: int) -> np.ndarray:
     """The right-hand side (1, n, 1) of the inverse iteration of :func:`_null_vector`."""
     rhs = np.linspace(1.0, 2.0, n)[None, :, None]
+    rhs.flags.writeable = False
+    return rhs
+
+
+@lru_cache(maxsize=8)
+def _generic_rhs_complex(n: int) -> np.ndarray:
+    """:func:`_generic_rhs` of one system as the complex (n, 1) column ``zgesv`` takes."""
+    rhs = _generic_rhs(n)[0].astype(complex)
     rhs.flags.writeable = False
     return rhs
 
@@ -79,6 +97,10 @@ def _null_vector(a: np.ndarray, omega: np.ndarray) -> np.ndarray:
     b, n = a.shape[0], a.shape[1] // 2
     z = -a[:, n:, :n] - 1j * omega[:, None, None] * a[:, n:, n:]
     z.reshape(b, n * n)[:, ::n + 1] -= (omega**2)[:, None]  # the diagonal (z is a new array)
+    if b == 1:  # one system: LAPACK's zgesv directly, as numpy.linalg.solve calls it
+        _, _, q, info = scipy.linalg.lapack.zgesv(z[0], _generic_rhs_complex(n))
+        if info == 0:
+            return q.T
     try:
         return np.linalg.solve(z, _generic_rhs(n))[:, :, 0]
     except np.linalg.LinAlgError:  # exactly singular: the smallest right singular vector

@@ -20,23 +20,24 @@ HURWITZ_MAX_MODES = 6
 def _charpoly(a: np.ndarray) -> np.ndarray:
     """Characteristic polynomial coefficients (B, N+1), leading 1 (Faddeev-LeVerrier)."""
     b, n, _ = a.shape
-    coeffs = np.empty((b, n + 1))
-    coeffs[:, 0] = 1.0
+    # coefficient k in row k (contiguous), each written in place by the reduction that makes it
+    coeffs = np.empty((n + 1, b))
+    coeffs[0] = 1.0
     # two work matrices written in turn, with views of their diagonals made once: each step
     # is a product, a trace and a diagonal update, without new arrays
-    work = [a.copy(), np.empty_like(a)]
-    diags = [w.reshape(b, n * n)[:, ::n + 1] for w in work]
-    ck = -np.add.reduce(diags[0], axis=1, keepdims=True)  # minus the trace
-    coeffs[:, 1:2] = ck
-    diags[0] += ck
+    m, am = a.copy(), np.empty_like(a)
+    dm, dam = m.reshape(b, n * n)[:, ::n + 1], am.reshape(b, n * n)[:, ::n + 1]
+    rows, cols = list(coeffs), list(coeffs[:, :, None])  # the views of each step, made at once
+    np.add.reduce(dm, axis=1, out=rows[1])
+    np.negative(rows[1], out=rows[1])  # minus the trace
+    dm += cols[1]
     for k in range(2, n + 1):
-        m, am = work[k % 2], work[(k + 1) % 2]  # m = M_(k-1); am = A M_(k-1)
-        np.matmul(a, m, out=am)
-        d = diags[(k + 1) % 2]
-        ck = np.add.reduce(d, axis=1, keepdims=True) / -k
-        coeffs[:, k:k + 1] = ck
-        d += ck
-    return coeffs
+        np.matmul(a, m, out=am)  # A M_(k-1)
+        np.add.reduce(dam, axis=1, out=rows[k])
+        np.divide(rows[k], -k, out=rows[k])
+        dam += cols[k]
+        m, am, dm, dam = am, m, dam, dm
+    return coeffs.T
 
 
 def _routh(coeffs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -60,34 +61,39 @@ def _routh(coeffs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """
     b, n1 = coeffs.shape
     w = (n1 + 1) // 2
-    # the two current rows, entries along the first axis (contiguous per entry)
-    r0 = np.zeros((w + 1, b))
-    r1 = np.zeros((w + 1, b))
-    r0[:(n1 + 1) // 2] = coeffs[:, 0::2].T
-    r1[:n1 // 2] = coeffs[:, 1::2].T
-    first = np.empty((n1, b))
-    first[0], first[1] = r0[0], r1[0]
+    # the whole array, row k in rows[k] with its entries along the second axis (contiguous per
+    # entry): row k is row k-2 less a multiple of row k-1, shifted one entry left, and its
+    # last entry stays zero
+    rows = np.zeros((n1, w, b))
+    rows[0, :(n1 + 1) // 2] = coeffs[:, 0::2].T
+    rows[1, :n1 // 2] = coeffs[:, 1::2].T
     factor = np.empty(b)
+    work = np.empty((w - 1, b))
+    # the views of each step, made at once: first entries, the rest, and where a row goes
+    heads, tails, dest = list(rows[:, 0]), list(rows[:, 1:]), list(rows[:, :-1])
     with np.errstate(divide="ignore", invalid="ignore"):  # the singular case, flagged below
         for k in range(2, n1):
-            np.divide(r0[0], r1[0], out=factor)
-            r0[:-1] -= factor * r1[:-1]  # row k in place of row k-2, shifted one entry below
-            r0[:-1] = r0[1:]
-            r0, r1 = r1, r0
-            first[k] = r1[0]
+            np.divide(heads[k - 2], heads[k - 1], out=factor)
+            np.multiply(factor, tails[k - 1], out=work)
+            np.subtract(tails[k - 2], work, out=dest[k])
+    first = rows[:, 0]
     pos = first > 0
     count = np.add.reduce(pos[1:] != pos[:-1], axis=0).astype(int)
-    singular = ~(np.isfinite(first) & (first != 0)).all(axis=0)
+    singular = ~np.logical_and.reduce(np.isfinite(first) & (first != 0), axis=0)
     count[singular] = -1
     delta = np.multiply.reduce(first[1:n1 - 1], axis=0) / first[0] ** (n1 - 2)
     return count, delta
 
 
 @lru_cache(maxsize=8)
-def _root_pairs(n: int) -> tuple[np.ndarray, np.ndarray, float]:
-    """Index pairs ``i < j`` of ``n`` roots and the sign ``(-1)^(n(n-1)/2)`` of Orlando's rule."""
-    i, j = np.triu_indices(n, 1)
-    return i, j, (-1.0) ** (n * (n - 1) // 2)
+def _root_pairs(n: int) -> tuple[np.ndarray, float]:
+    """Index pairs ``i < j`` of ``n`` roots, (2, n(n-1)/2), and the sign ``(-1)^(n(n-1)/2)``.
+
+    The sign is that of Orlando's rule; the pairs are read-only (shared between calls).
+    """
+    pairs = np.stack(np.triu_indices(n, 1))
+    pairs.flags.writeable = False
+    return pairs, (-1.0) ** (n * (n - 1) // 2)
 
 
 def _orlando_margins(lam: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -105,7 +111,19 @@ def _orlando_margins(lam: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         ``Delta_{N-1}`` and ``p(0)`` [in the time scale of the eigenvalues].
 
     """
-    i, j, sign = _root_pairs(lam.shape[-1])
-    # the roots come in conjugate pairs, so both products are real up to rounding
-    delta = sign * (lam[..., i] + lam[..., j]).prod(axis=-1).real
-    return delta, (-lam).prod(axis=-1).real
+    return _orlando_delta(lam), _orlando_p0(lam)
+
+
+# the roots come in conjugate pairs, so both products below are real up to rounding
+
+
+def _orlando_delta(lam: np.ndarray) -> np.ndarray:
+    """``Delta_{N-1}`` of :func:`_orlando_margins` alone, shape (...)."""
+    pairs, sign = _root_pairs(lam.shape[-1])
+    # lambda_i + lambda_j of every pair, as the sum over the two roots of each pair
+    return sign * np.multiply.reduce(np.add.reduce(lam[..., pairs], axis=-2), axis=-1).real
+
+
+def _orlando_p0(lam: np.ndarray) -> np.ndarray:
+    """``p(0)`` of :func:`_orlando_margins` alone, shape (...)."""
+    return np.multiply.reduce(-lam, axis=-1).real

@@ -3,13 +3,20 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 
 from fuzzywing.analysis.flutter.guard import _dip_flags, _guard
-from fuzzywing.analysis.flutter.margins import ORLANDO_MAX_BATCH, _evaluate, _orlando_one
-from fuzzywing.analysis.flutter.modes import _critical_root, _null_vector
+from fuzzywing.analysis.flutter.margins import ORLANDO_MAX_BATCH, _evaluate, _OneSystem
+from fuzzywing.analysis.flutter.modes import (
+    _critical_root,
+    _eigenvalues_one,
+    _null_vector,
+    _rightmost,
+)
 from fuzzywing.analysis.flutter.polynomial import HURWITZ_MAX_MODES
 from fuzzywing.analysis.flutter.result import (
     DIVERGENCE,
@@ -19,7 +26,7 @@ from fuzzywing.analysis.flutter.result import (
     UNSTABLE_AT_START,
     FlutterResult,
 )
-from fuzzywing.analysis.flutter.roots import _illinois, _illinois_one
+from fuzzywing.analysis.flutter.roots import _illinois, _illinois_one, _pick
 from fuzzywing.analysis.flutter.system import AeroelasticSystem
 from fuzzywing.exceptions import DomainError
 
@@ -46,15 +53,16 @@ _SINGLE_BLOCK = 40
 
 
 def _scan(system: AeroelasticSystem, grid: np.ndarray, method: str
-          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
     """Counts and margins on the grid, each sample up to its first unstable point.
 
     Returns
     -------
     count : numpy.ndarray of int, shape (G, B)
         Unstable roots at each grid point (-1 past the sample's first unstable point).
-    flut, div : numpy.ndarray, shape (G, B)
-        The margins there (NaN past it).
+    margins : numpy.ndarray, shape (2, G, B)
+        The flutter and the divergence margin there (NaN past it), one array: the hump
+        guard reads both together.
     stop : numpy.ndarray of int, shape (B,)
         Index of the first unstable grid point, ``G`` where none is.
     nfev : int
@@ -62,10 +70,13 @@ def _scan(system: AeroelasticSystem, grid: np.ndarray, method: str
 
     """
     b, g_all = system.batch, grid.size
-    count = np.full((g_all, b), -1)
-    flut = np.full((g_all, b), np.nan)
-    div = np.full((g_all, b), np.nan)
-    stop = np.full(b, g_all)
+    count = np.empty((g_all, b), int)
+    count.fill(-1)
+    margins = np.empty((2, g_all, b))
+    margins.fill(np.nan)
+    flut, div = margins
+    stop = np.empty(b, int)
+    stop.fill(g_all)
     active = np.arange(b)
     j, nfev = 0, 0
     while j < g_all and active.size:
@@ -73,18 +84,30 @@ def _scan(system: AeroelasticSystem, grid: np.ndarray, method: str
         g = int(max(1, min(g_all - j, cap)))
         c, f, d = _evaluate(system, grid[j:j + g], method, samples=active)
         nfev += g
+        if b == 1:  # one sample: its values up to and including its first unstable point
+            ups = (c > 0).nonzero()[0]
+            last = int(ups[0]) + 1 if ups.size else g
+            count[j:j + last, 0] = c[:last]
+            flut[j:j + last, 0] = f[:last]
+            div[j:j + last, 0] = d[:last]
+            if ups.size:
+                stop[0] = j + last - 1
+                break
+            j += g
+            continue
         c, f, d = (v.reshape(g, active.size) for v in (c, f, d))
         unstable = c > 0
         hit = unstable.any(axis=0)
         first = np.where(hit, np.argmax(unstable, axis=0), g)
         rows = np.arange(g)[:, None] <= first[None, :]  # up to and including the first
-        count[j:j + g][:, active] = np.where(rows, c, -1)
-        flut[j:j + g][:, active] = np.where(rows, f, np.nan)
-        div[j:j + g][:, active] = np.where(rows, d, np.nan)
+        cols = slice(None) if active.size == b else active  # every sample: no gather
+        count[j:j + g, cols] = np.where(rows, c, -1)
+        flut[j:j + g, cols] = np.where(rows, f, np.nan)
+        div[j:j + g, cols] = np.where(rows, d, np.nan)
         stop[active[hit]] = j + first[hit]
         active = active[~hit]
         j += g
-    return count, flut, div, stop, nfev
+    return count, margins, stop, nfev
 
 
 @lru_cache(maxsize=16)
@@ -98,6 +121,13 @@ def _grid(mach_min: float, mach_max: float, mach_step: float) -> np.ndarray:
     grid[-1] = mach_max
     grid.flags.writeable = False
     return grid
+
+
+@lru_cache(maxsize=16)
+def _search_grid(mach_min: float, mach_max: float, mach_step: float) -> np.ndarray:
+    """:func:`_grid` of a range that :func:`check_search_range` accepts (checked once)."""
+    check_search_range(mach_min, mach_max, mach_step)
+    return _grid(mach_min, mach_max, mach_step)
 
 
 def check_search_range(mach_min: float, mach_max: float, mach_step: float) -> None:
@@ -193,16 +223,18 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
     ``1e-12`` (relative) of the axis is counted on either side.
     """
     mach_min, mach_max, mach_step = float(mach_min), float(mach_max), float(mach_step)
-    check_search_range(mach_min, mach_max, mach_step)
+    grid = _search_grid(mach_min, mach_max, mach_step)
     b, n = system.batch, system.n_modes
     if method == "auto":
         method = "hurwitz" if n <= HURWITZ_MAX_MODES else "eig"
     if method not in ("hurwitz", "eig"):
         raise DomainError(f"unknown flutter method {method!r}; available: auto, eig, hurwitz",
                           quantity="flutter_method")
-    grid = _grid(mach_min, mach_max, mach_step)
+    if b == 1:
+        return _find_one(system, grid, method, xtol, maxiter, mach_min, mach_max)
     g = grid.size
-    count, flut, div, stop, nfev = _scan(system, grid, method)
+    count, margins, stop, nfev = _scan(system, grid, method)
+    flut, div = margins
     unstable0 = count[0] > 0
     has = (stop < g) & ~unstable0
     # the bracket of each sample, a row of _BRACKET values
@@ -214,7 +246,7 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
     # the hump guard on each sample's stable stretch (the grid up to the last stop)
     reach = int(min(g, stop.max() + 2))
     flags = np.zeros((b, g - 1), bool)
-    flags[:, :reach - 1] = _dip_flags(np.stack([flut[:reach].T, div[:reach].T])).any(axis=0)
+    flags[:, :reach - 1] = _dip_flags(margins[:, :reach].transpose(0, 2, 1)).any(axis=0)
     flags &= np.arange(g - 1)[None, :] < (stop - 1)[:, None]
     flags[unstable0] = False
     kk, cc = np.nonzero(flags)
@@ -252,20 +284,16 @@ def _locate(system: AeroelasticSystem, bracket: np.ndarray, method: str, xtol: f
     lo, hi, c_hi, f_lo, f_hi, d_lo, d_hi = (bracket[:, j].copy() for j in range(7))
     nfev = 0
     for _ in range(200):
-        single_f = (f_hi <= 0) & (d_hi > 0) & (c_hi == 2)
-        single_d = (d_hi <= 0) & (f_hi > 0) & (c_hi == 1)
+        single_f, single_d = _single_crossing(c_hi, f_hi, d_hi)
         todo = np.flatnonzero(~(single_f | single_d) & (hi - lo > xtol * hi))
         if todo.size == 0:
             break
         mid = 0.5 * (lo[todo] + hi[todo])
         c, f, d = _evaluate(system.take(todo), mid, method)
         nfev += 1
-        up = c > 0
-        hi[todo] = np.where(up, mid, hi[todo])
-        lo[todo] = np.where(up, lo[todo], mid)
-        c_hi[todo] = np.where(up, c, c_hi[todo])
-        f_hi[todo], d_hi[todo] = np.where(up, f, f_hi[todo]), np.where(up, d, d_hi[todo])
-        f_lo[todo], d_lo[todo] = np.where(up, f_lo[todo], f), np.where(up, d_lo[todo], d)
+        (lo[todo], hi[todo], c_hi[todo], f_lo[todo], f_hi[todo], d_lo[todo],
+         d_hi[todo]) = _halve(np.where, c > 0, mid, lo[todo], hi[todo], c_hi[todo], f_lo[todo],
+                              f_hi[todo], d_lo[todo], d_hi[todo], c, f, d)
     root = 0.5 * (lo + hi)  # brackets narrowed to xtol without a single-crossing sign change
     kind = np.full(b, FLUTTER)
     refine = "orlando" if method == "hurwitz" and b <= ORLANDO_MAX_BATCH else method
@@ -273,23 +301,136 @@ def _locate(system: AeroelasticSystem, bracket: np.ndarray, method: str, xtol: f
         idx = np.flatnonzero(sel)
         if idx.size == 0:
             continue
-        if b == 1 and refine == "orlando":  # one system: the same steps on Python floats
-            r1, nf = _illinois_one(_orlando_one(system, k), float(lo[0]), float(hi[0]),
-                                   float(f0[0]), float(f1[0]), xtol, maxiter)
-            root[0], kind[0] = r1, k
-            nfev += nf
-            continue
-        sub = system.take(idx)
-
-        def func(m: np.ndarray, i: np.ndarray, sub: AeroelasticSystem = sub, k: int = k
-                 ) -> np.ndarray:
-            _, f, d = _evaluate(sub if i.size == sub.batch else sub.take(i), m, refine)
-            return f if k == FLUTTER else d
-
-        r, nf = _illinois(func, lo[idx], hi[idx], f0[idx], f1[idx], xtol, maxiter)
+        r, nf = _illinois(_margin_of(system.take(idx), k, refine), lo[idx], hi[idx], f0[idx],
+                          f1[idx], xtol, maxiter)
         root[idx], kind[idx] = r, k
         nfev += nf
     return root, kind, nfev
+
+
+def _single_crossing(c_hi: Any, f_hi: Any, d_hi: Any) -> tuple[Any, Any]:
+    """Whether a bracket holds one flutter crossing, and whether it holds one divergence.
+
+    Exactly one margin is not positive at the unstable end, with the count of that crossing
+    alone: 2 roots for flutter, 1 for divergence. Arrays or scalars (the same test).
+    """
+    return ((f_hi <= 0) & (d_hi > 0) & (c_hi == 2), (d_hi <= 0) & (f_hi > 0) & (c_hi == 1))
+
+
+def _halve(pick: Callable[[Any, Any, Any], Any], up: Any, mid: Any, lo: Any, hi: Any,
+           c_hi: Any, f_lo: Any, f_hi: Any, d_lo: Any, d_hi: Any, c: Any, f: Any, d: Any
+           ) -> tuple[Any, ...]:
+    """The bracket after the count ``c`` and margins ``f``, ``d`` at its midpoint ``mid``.
+
+    The half whose upper end is unstable (``up``: the midpoint where it is, else the upper
+    end) holds the first crossing. ``pick`` as in :mod:`~fuzzywing.analysis.flutter.roots`.
+    """
+    return (pick(up, lo, mid), pick(up, mid, hi), pick(up, c, c_hi), pick(up, f_lo, f),
+            pick(up, f, f_hi), pick(up, d_lo, d), pick(up, d, d_hi))
+
+
+def _margin_of(sub: AeroelasticSystem, kind: int, method: str
+               ) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
+    """The margin of kind ``kind`` of the samples ``i`` of ``sub`` at ``m``, for Illinois."""
+    def func(m: np.ndarray, i: np.ndarray) -> np.ndarray:
+        _, f, d = _evaluate(sub if i.size == sub.batch else sub.take(i), m, method)
+        return f if kind == FLUTTER else d
+
+    return func
+
+
+def _find_one(system: AeroelasticSystem, grid: np.ndarray, method: str, xtol: float,
+              maxiter: int, mach_min: float, mach_max: float) -> FlutterResult:
+    """:func:`find_flutter` of a batch of one system: the same stages on its scalars.
+
+    The scan, the hump guard and the evaluations are the batch's; the bookkeeping between
+    them is on the sample's scalars, and the halving and the root finder take the batch's
+    tests and updates on them (:func:`_single_crossing`, :func:`_halve`,
+    :func:`~fuzzywing.analysis.flutter.roots._illinois_one`). The Hurwitz margin of the root
+    finder comes from the eigenvalues
+    (:class:`~fuzzywing.analysis.flutter.margins._OneSystem`), whose last decomposition gives
+    the critical root.
+    """
+    count, margins, stop, nfev = _scan(system, grid, method)
+    g, k = grid.size, int(stop[0])
+    if k == 0:  # unstable at the lowest Mach number
+        return _result_one(system, None, math.nan, 0, UNSTABLE_AT_START, nfev, mach_min,
+                           mach_max)
+    f, d = margins[0, :, 0], margins[1, :, 0]
+    brk = (grid[k - 1], grid[k], count[k, 0], f[k - 1], f[k], d[k - 1], d[k]) if k < g \
+        else None
+    # the hump guard on the stable stretch: cells whose both ends are stable
+    reach = min(g, k + 2)
+    cc = np.logical_or.reduce(_dip_flags(margins[:, :reach, 0]), axis=0)[:k - 1].nonzero()[0]
+    if cc.size:
+        _, rows, nf = _guard(system, np.zeros(cc.size, int), grid[cc], grid[cc + 1],
+                             np.stack([f[cc], f[cc + 1]], axis=1),
+                             np.stack([d[cc], d[cc + 1]], axis=1), method, 1)
+        nfev += nf
+        if rows.shape[0]:  # the earliest bracket found
+            row = rows[np.argmin(rows[:, 0])]
+            if brk is None or row[0] < brk[0]:
+                brk = tuple(row)
+    if brk is None:
+        return _result_one(system, None, math.nan, 0, STABLE_TO_LIMIT, nfev, mach_min,
+                           mach_max)
+    lo, hi, c_hi, f_lo, f_hi, d_lo, d_hi = brk
+    for _ in range(200):  # halve on the count until one margin alone brackets the crossing
+        single_f, single_d = _single_crossing(c_hi, f_hi, d_hi)
+        if single_f or single_d or not hi - lo > xtol * hi:
+            break
+        mid = 0.5 * (lo + hi)
+        c, fm, dm = _evaluate(system, np.array([mid]), method)
+        nfev += 1
+        lo, hi, c_hi, f_lo, f_hi, d_lo, d_hi = _halve(_pick, c[0] > 0, mid, lo, hi, c_hi, f_lo,
+                                                      f_hi, d_lo, d_hi, c[0], fm[0], dm[0])
+    if not (single_f or single_d):  # narrowed to xtol without a single-crossing sign change
+        return _result_one(system, None, float(0.5 * (lo + hi)), FLUTTER, FOUND, nfev,
+                           mach_min, mach_max)
+    kind, f0, f1 = (FLUTTER, f_lo, f_hi) if single_f else (DIVERGENCE, d_lo, d_hi)
+    if method == "hurwitz":  # the Hurwitz margins from the eigenvalues (Orlando)
+        one = _OneSystem(system)
+        root, nf = _illinois_one(lambda m: one.margin(m, kind), float(lo), float(hi),
+                                 float(f0), float(f1), xtol, maxiter)
+        return _result_one(system, one, root, kind, FOUND, nfev + nf, mach_min, mach_max)
+    r, nf = _illinois(_margin_of(system, kind, method), np.array([lo], float),
+                      np.array([hi], float), np.array([f0], float), np.array([f1], float),
+                      xtol, maxiter)
+    return _result_one(system, None, float(r[0]), kind, FOUND, nfev + nf, mach_min, mach_max)
+
+
+def _result_one(system: AeroelasticSystem, one: _OneSystem | None, mach: float, kind: int,
+                status: int, nfev: int, mach_min: float, mach_max: float) -> FlutterResult:
+    """The :class:`FlutterResult` of one system, as :func:`_finish` makes it for a batch.
+
+    The critical root and mode at ``mach`` from the last decomposition of ``one`` when that
+    was made there (the root finder's last point), else from a new one.
+    """
+    n = system.n_modes
+    found = status == FOUND
+    if not found:
+        return FlutterResult(np.array([math.nan]), np.array([math.nan]), np.array([False]),
+                             np.array([0]), np.full((1, 2), -1), np.full((1, n), np.nan),
+                             np.array([status == UNSTABLE_AT_START]), nfev, mach_max,
+                             np.array([status]), mach_min)
+    last = one.last if one is not None else None
+    if last is not None and last[0] == mach:
+        _, a, wr, wi = last
+    else:
+        a = (one or _OneSystem(system)).state(mach)
+        wr, wi = _eigenvalues_one(a)
+    lc = _rightmost(wr, wi)  # in units of omega_1
+    # a real critical root is divergence (the eigenvalue margin cannot tell them apart)
+    if abs(lc.imag) <= 1e-6:
+        kind = DIVERGENCE
+    w = 0.0 if kind == DIVERGENCE else abs(lc.imag)
+    amp = np.abs(_null_vector(a[None], np.array([w])))
+    amp /= np.maximum.reduce(amp, axis=1, keepdims=True)
+    modes = (-amp).argsort(axis=1)[:, :2] if n > 1 else np.zeros((1, 2), int)
+    modes.sort(axis=1)  # the two largest participations, ascending (as _finish's np.sort)
+    return FlutterResult(np.array([mach]), np.array([w * float(system.omega[0, 0])]),
+                         np.array([True]), np.array([kind]), modes, amp, np.array([False]),
+                         nfev, mach_max, np.array([FOUND]), mach_min)
 
 
 def _finish(system: AeroelasticSystem, mach: np.ndarray, kind: np.ndarray, found: np.ndarray,

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any
 
 import numpy as np
 
@@ -18,6 +20,14 @@ def _batch_vector(value: np.ndarray | float, b: int) -> np.ndarray:
     """``value`` as a new float array (B,), broadcast when it is not one already."""
     v = np.asarray(value)
     return (v if v.shape == (b,) else np.broadcast_to(v, (b,))).astype(float)
+
+
+@lru_cache(maxsize=8)
+def _identity(n: int) -> np.ndarray:
+    """The identity (n, n), read-only (shared between calls)."""
+    out = np.eye(n)
+    out.flags.writeable = False
+    return out
 
 
 @dataclass(frozen=True)
@@ -44,26 +54,53 @@ class AeroelasticSystem:
     damping_ratio: np.ndarray
 
     def __post_init__(self) -> None:
-        # the time-scaled state and stiffness matrices as polynomials in M, for fast sweeps:
-        # A(M) / s = sum_j M^j A_j with s = omega_1 (well-scaled Hurwitz coefficients)
+        # the time-scaled state matrix as a polynomial in M, for fast sweeps:
+        # A(M) / s = sum_j M^j A_j with s = omega_1 (well-scaled Hurwitz coefficients), written
+        # in place: the lower blocks are minus the scaled stiffness and damping polynomials
         b, n = self.omega.shape
         terms = self.piston.stiffness_terms.shape[1]
-        s = self.omega[:, 0]
-        idx = np.arange(n)
-        kp = np.zeros((terms + 1, b, n, n))
-        dp = np.zeros((terms + 1, b, n, n))
-        kp[0][:, idx, idx] = (self.omega / s[:, None]) ** 2
-        dp[0][:, idx, idx] = 2.0 * self.damping_ratio[:, None] * self.omega / s[:, None]
-        c_k = (2.0 * self.rho * self.a**2 / s**2)[:, None, None]
-        c_d = (2.0 * self.rho * self.a / s)[:, None, None]
-        kp[1:] = c_k * self.piston.stiffness_terms.transpose(1, 0, 2, 3)
-        dp[:terms] += c_d * self.piston.damping_terms.transpose(1, 0, 2, 3)
+        s: Any
+        rho: Any
+        a: Any
+        zeta: Any
+        if b == 1:  # one system: its scalar factors on Python floats (the same products)
+            s, rho, a = float(self.omega[0, 0]), float(self.rho[0]), float(self.a[0])
+            zeta = float(self.damping_ratio[0])
+        else:
+            s, rho, a, zeta = self.omega[:, 0], self.rho, self.a, self.damping_ratio
+        c_k = 2.0 * rho * (a * a) / (s * s)
+        c_d = 2.0 * rho * a / s
+        if b != 1:  # the factors of the batch as columns
+            c_k, c_d = c_k[:, None, None], c_d[:, None, None]
+            s, zeta = s[:, None], zeta[:, None]
         sp = np.zeros((terms + 1, b, 2 * n, 2 * n))
-        sp[0][:, :n, n:] = np.eye(n)
-        sp[:, :, n:, :n] = -kp
-        sp[:, :, n:, n:] = -dp
-        object.__setattr__(self, "_stiff_poly", kp)
+        sp[0, :, :n, n:] = _identity(n)
+        np.multiply(-c_k, self.piston.stiffness_terms.transpose(1, 0, 2, 3),
+                    out=sp[1:, :, n:, :n])
+        np.multiply(-c_d, self.piston.damping_terms.transpose(1, 0, 2, 3),
+                    out=sp[:terms, :, n:, n:])
+        ratio = self.omega / s
+        # views of the diagonals of the two lower blocks: entries (n + i, i) and (n + i, n + i)
+        flat = sp[0].reshape(b, 4 * n * n)
+        stiff0 = flat[:, 2 * n * n::2 * n + 1][:, :n]
+        damp0 = flat[:, 2 * n * n + n::2 * n + 1][:, :n]
+        stiff0 -= ratio * ratio
+        damp0 -= 2.0 * zeta * self.omega / s
         object.__setattr__(self, "_state_poly", sp)
+
+    @property
+    def _stiff_poly(self) -> np.ndarray:
+        """``K(M) / s^2`` as a polynomial in ``M`` (T+1, B, n, n), made on first use.
+
+        Minus the lower left block of the state polynomial (only the eigenvalue margins and
+        the divergence check read it).
+        """
+        out: np.ndarray | None = self.__dict__.get("_stiff_cache")
+        if out is None:
+            n = self.n_modes
+            out = -self._state_poly[:, :, n:, :n]  # type: ignore[attr-defined]
+            object.__setattr__(self, "_stiff_cache", out)
+        return out
 
     def _scaled(self, poly: np.ndarray, mach: np.ndarray | float) -> np.ndarray:
         # Horner's rule with elementwise products (a tensordot would start threaded BLAS)
@@ -81,8 +118,10 @@ class AeroelasticSystem:
                    damping_ratio: np.ndarray | float = 0.0) -> AeroelasticSystem:
         """Project piston theory of ``order`` on the modes ``modal`` of ``model``."""
         w, wx = model.point_displacement(modal.shapes)
-        piston = generalized_matrices(model.surface, w, wx, order, gamma)
         b = model.batch
+        if b == 1 and np.size(gamma) == 1:  # one sample: the factor as a float (the same products)
+            gamma = float(np.asarray(gamma, float).reshape(-1)[0])
+        piston = generalized_matrices(model.surface, w, wx, order, gamma)
         if np.ndim(damping_ratio) == 0:  # the usual float option, checked as a float
             z = float(damping_ratio)
             if not (math.isfinite(z) and z >= 0):
@@ -113,7 +152,6 @@ class AeroelasticSystem:
         for name, value in (("omega", self.omega[index]), ("piston", p),
                             ("rho", self.rho[index]), ("a", self.a[index]),
                             ("damping_ratio", self.damping_ratio[index]),
-                            ("_stiff_poly", self._stiff_poly[:, index]),  # type: ignore[attr-defined]
                             ("_state_poly", self._state_poly[:, index])):  # type: ignore[attr-defined]
             object.__setattr__(out, name, value)
         return out
