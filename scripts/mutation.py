@@ -24,6 +24,12 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 
+
+def _analysis_tests(*names: str) -> list[str]:
+    """The test files ``tests/fuzzywing/analysis/test_NAME.py`` of ``names``."""
+    return [f"tests/fuzzywing/analysis/test_{name}.py" for name in names]
+
+
 #: target -> (package mutmut copies, the files to mutate within it, the tests to run).
 TARGETS: dict[str, tuple[str, list[str], list[str]]] = {
     "montecarlo": ("uncertainty", ["uncertainty/montecarlo.py"], ["tests/uncertainty/"]),
@@ -34,7 +40,18 @@ TARGETS: dict[str, tuple[str, list[str], list[str]]] = {
     "structure": ("fuzzywing", ["fuzzywing/structure/*.py", "fuzzywing/structure/*/*.py"],
                   ["tests/fuzzywing/structure/"]),
     "landing": ("fuzzywing", ["fuzzywing/analysis/landing/*.py"],
-                ["tests/fuzzywing/analysis/test_landing.py", "tests/pins/"]),
+                ["tests/fuzzywing/analysis/test_landing.py",
+                 *_analysis_tests("landing_strut_and_modes", "landing_outputs"), "tests/pins/"]),
+    "gust": ("fuzzywing", ["fuzzywing/analysis/gust/*.py"],
+             _analysis_tests("gust", "gust_batch", "gust_discrete", "gust_hold", "gust_model",
+                             "gust_psd", "gust_root", "gust_closed_forms")),
+    "taxiing": ("fuzzywing", ["fuzzywing/analysis/taxiing/*.py"],
+                _analysis_tests("taxiing", "taxiing_paths", "taxi_oleo", "taxi_readings",
+                                "taxi_stability", "taxi_half_airplane", "taxi_peak_search",
+                                "taxi_air_spring_remainder")),
+    "dynamics": ("fuzzywing", ["fuzzywing/analysis/runway.py", "fuzzywing/analysis/_dynamics.py"],
+                 _analysis_tests("runway", "runway_profile_values", "load_case_inputs", "gust",
+                                 "taxi_oleo", "taxiing")),
     "flutter": ("fuzzywing", ["fuzzywing/analysis/flutter/*.py"],
                 ["tests/fuzzywing/analysis/test_flutter.py",
                  "tests/fuzzywing/analysis/test_flutter_search.py", "tests/pins/"]),
@@ -59,7 +76,8 @@ def _copy_tracked(dest: Path) -> None:
 
 
 def _config(package: str, only: list[str], tests: list[str]) -> str:
-    others = sorted({"fuzzywing", "uncertainty", "optim"} - {package})
+    # the pins' tests load scripts/regenerate_pins.py and read docs/, so both go along
+    others = sorted({"fuzzywing", "uncertainty", "optim"} - {package}) + ["docs", "scripts"]
     lines = ["[mutmut]", f"paths_to_mutate = {package}/",
              "only_mutate = " + "\n    ".join(only),
              "tests_dir = " + "\n    ".join(tests),
