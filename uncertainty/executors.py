@@ -21,7 +21,10 @@ from .exceptions import InputError
 __all__ = [
     "DEFAULT_CHUNK_SIZE",
     "GROUPS_PER_WORKER",
+    "REUSE_MEMORY_ENV",
+    "SINGLE_THREAD_ENV",
     "TASKS_PER_BATCH",
+    "WORKER_ENV",
     "chunk_slices",
     "default_chunk_size",
     "process_pool",
@@ -174,6 +177,18 @@ def run_tasks(
 SINGLE_THREAD_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1",
                      "MKL_NUM_THREADS": "1"}
 
+#: glibc's allocator settings in a worker process of :func:`process_pool`: keep the memory a
+#: model call frees for the next call. By default a large array is mapped anew for each call
+#: and returned to the system when freed, so every call touches fresh pages again, which the
+#: system must fault in and zero: for a vectorized model with large temporaries, a tenth of
+#: its time. Allocation does not change what is computed; other C libraries ignore the
+#: variables.
+REUSE_MEMORY_ENV = {"MALLOC_MMAP_THRESHOLD_": str(256 * 2**20),
+                    "MALLOC_TRIM_THRESHOLD_": str(2**30)}
+
+#: Every variable :func:`process_pool` sets for its workers.
+WORKER_ENV = {**SINGLE_THREAD_ENV, **REUSE_MEMORY_ENV}
+
 
 def _ready() -> int:
     return os.getpid()
@@ -202,14 +217,34 @@ def _exit_with_parent(parent: int) -> None:
     threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
 
 
+def _start_worker(parent: int, warm_up: Callable[[], object] | None) -> None:
+    """Worker initializer: :func:`_exit_with_parent`, then ``warm_up()``."""
+    _exit_with_parent(parent)
+    if warm_up is not None:
+        warm_up()
+
+
+def _spawned(pool: concurrent.futures.ProcessPoolExecutor) -> int | None:
+    """Processes a pool has started (None where the executor does not say)."""
+    procs = getattr(pool, "_processes", None)
+    return len(procs) if isinstance(procs, dict) else None
+
+
 @contextmanager
-def process_pool(count: int) -> Iterator[concurrent.futures.ProcessPoolExecutor]:
+def process_pool(count: int, warm_up: Callable[[], object] | None = None
+                 ) -> Iterator[concurrent.futures.ProcessPoolExecutor]:
     """``count`` spawned worker processes with single-threaded BLAS, for the block.
 
     For models of many small matrix products, whose threaded BLAS in several processes would
-    oversubscribe the cores. The workers are started at once, with the thread-count variables
-    of the numeric libraries set to one for them only (this process's are restored), and they
-    exit by themselves if this process dies without shutting them down (e.g. on SIGKILL).
+    oversubscribe the cores. The workers are started at once, with the variables of
+    :data:`WORKER_ENV` (one thread in the numeric libraries, allocated memory kept for reuse)
+    set for them only (this process's are restored), and they exit by themselves if this
+    process dies without shutting them down (e.g. on SIGKILL).
+
+    The block is entered as soon as the processes exist: they start up while this process
+    goes on, and the first tasks wait for them. ``warm_up``, a module-level function (it is
+    pickled), runs in each worker as it starts: imports and set-up that the first task would
+    otherwise do, such as importing the model's modules.
 
     Raises
     ------
@@ -219,16 +254,24 @@ def process_pool(count: int) -> Iterator[concurrent.futures.ProcessPoolExecutor]
     """
     if int(count) != count or count < 1:
         raise InputError(f"a process pool needs a positive integer count, got {count!r}")
-    saved = {k: os.environ.get(k) for k in SINGLE_THREAD_ENV}
-    os.environ.update(SINGLE_THREAD_ENV)
+    saved = {k: os.environ.get(k) for k in WORKER_ENV}
+    os.environ.update(WORKER_ENV)
     try:
         pool = concurrent.futures.ProcessPoolExecutor(
             int(count), mp_context=multiprocessing.get_context("spawn"),
-            initializer=_exit_with_parent, initargs=(os.getpid(),))
-        # a pool starts its processes as tasks arrive while none is idle: several quick tasks
-        # at once start all of them now, while the variables are set
-        for f in [pool.submit(_ready) for _ in range(2 * int(count))]:
-            f.result()
+            initializer=_start_worker, initargs=(os.getpid(), warm_up))
+        # a pool starts a process as a task arrives while none is idle: quick tasks submitted
+        # at once start all of them now, while the variables are set (a process is created
+        # in submit itself, so the variables can be restored before the workers are up)
+        ready = [pool.submit(_ready) for _ in range(int(count))]
+        for _ in range(4 * int(count)):  # should a worker have taken a task already
+            if (_spawned(pool) or 0) >= count:
+                break
+            ready.append(pool.submit(_ready))
+        started = _spawned(pool)
+        if started is None or started < count:  # cannot tell, or not all yet: wait for them
+            for f in ready:
+                f.result()
     finally:
         for k, v in saved.items():
             if v is None:

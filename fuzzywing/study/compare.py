@@ -27,7 +27,8 @@ import os
 import platform
 import re
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
+from concurrent.futures import Future
 from pathlib import Path
 from typing import Any
 
@@ -50,7 +51,7 @@ from fuzzywing.report import (
 from fuzzywing.study.deterministic import optimize_deterministic
 from fuzzywing.study.interval import optimize_interval
 from fuzzywing.study.options import StudyOptions
-from fuzzywing.study.parallel import MIN_PIECE, worker_pool
+from fuzzywing.study.parallel import MIN_PIECE, Workers, worker_pool
 from fuzzywing.study.probabilistic import optimize_probabilistic
 from fuzzywing.study.result import StudyResult
 
@@ -147,23 +148,29 @@ def run_comparison(example: str, out: str | Path, *, quick: bool = False, method
             "interval": optimize_interval(problem, opts, workers=pool,
                                           record=records["interval"]),
         }
-    table = comparison_table(problem, results)
-    atomic_write_text(out / "comparison.csv", table.to_csv(index=False))
-    md = (_header(problem, table_name, opts) + comparison_markdown(table) + "\n"
-          + why_numbers_differ(problem, table, results, out, table_name))
-    atomic_write_text(out / "comparison.md", md)
-    atomic_write_text(out / "convergence.csv", convergence_table(results).to_csv(index=False))
-    plot_convergence(results, out / "convergence.png",
-                     title=f"Example {example}: flutter Mach number by iteration",
-                     paper_table=table_name)
-    methods = {}
-    for label, res in results.items():
-        s = res.summary()
-        methods[label] = {k: s[k] for k in ("x", "flutter_mach", "constraints", "feasible",
-                                            "nit", "nfev", "seconds", "success", "message",
-                                            "active", "check")}
-        methods[label]["check"] = {**(methods[label]["check"] or {}),
-                                   "flutter_dense_scan": dense_scan_check(problem, res.x)}
+        # the figure and the dense-scan re-checks on the workers, the tables here, side by
+        # side (each is a pure function of the results)
+        plot = _run(pool, plot_convergence, results, out / "convergence.png",
+                    title=f"Example {example}: flutter Mach number by iteration",
+                    paper_table=table_name)
+        scans = {label: _run(pool, dense_scan_check, problem, res.x)
+                 for label, res in results.items()}
+        table = comparison_table(problem, results)
+        atomic_write_text(out / "comparison.csv", table.to_csv(index=False))
+        md = (_header(problem, table_name, opts) + comparison_markdown(table) + "\n"
+              + why_numbers_differ(problem, table, results, out, table_name))
+        atomic_write_text(out / "comparison.md", md)
+        atomic_write_text(out / "convergence.csv",
+                          convergence_table(results).to_csv(index=False))
+        plot.result()
+        methods = {}
+        for label, res in results.items():
+            s = res.summary()
+            methods[label] = {k: s[k] for k in ("x", "flutter_mach", "constraints", "feasible",
+                                                "nit", "nfev", "seconds", "success", "message",
+                                                "active", "check")}
+            methods[label]["check"] = {**(methods[label]["check"] or {}),
+                                       "flutter_dense_scan": scans[label].result()}
     summary = {
         "example": int(example), "problem": problem.name, "quick": quick,
         "methods": methods, "seconds": round(time.perf_counter() - t0, 3),
@@ -177,6 +184,16 @@ def run_comparison(example: str, out: str | Path, *, quick: bool = False, method
         *(r.name for r in records.values()), "summary.json")]
     atomic_write_json(out / "summary.json", summary)
     return summary
+
+
+def _run(pool: Workers | None, fn: Callable[..., Any], *args: Any, **kwargs: Any
+         ) -> Future[Any]:
+    """``fn(*args, **kwargs)`` on a worker of ``pool`` (a future), or here and now."""
+    if pool is not None:
+        return pool.executor.submit(fn, *args, **kwargs)
+    done: Future[Any] = Future()
+    done.set_result(fn(*args, **kwargs))
+    return done
 
 
 def _header(problem: Problem, table_name: str, opts: StudyOptions) -> str:

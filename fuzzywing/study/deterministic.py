@@ -20,7 +20,7 @@ from fuzzywing.study._driver import run_optimizer
 from fuzzywing.study.model import fuzzy_number, uncertain_parameters
 from fuzzywing.study.nlp import BatchedNLP
 from fuzzywing.study.options import StudyOptions
-from fuzzywing.study.parallel import Workers, kernel_outputs
+from fuzzywing.study.parallel import CallMemo, Workers, kernel_outputs
 from fuzzywing.study.record import EvaluationRecord, open_record, stage
 from fuzzywing.study.result import StudyResult
 from uncertainty import Deterministic
@@ -92,19 +92,24 @@ def _optimize(problem: Problem, opts: StudyOptions, x0: np.ndarray | None,
              opts.method, len(problem.design))
     scale = problem.design.x0
     start = scale if x0 is None else np.asarray(x0, float)
-    with stage("start"):  # constraint names and objective scale
-        first = kernel_outputs(problem, start[None, :], params)
+    # the optimizer asks first for the start design, evaluated here for the constraint names
+    # and the objective scale: the memo answers it (the kernel and the record see it once)
+    memo = CallMemo()
+    with stage("start"):
+        first = kernel_outputs(problem, start[None, :], params, workers=workers, memo=memo)
     names = [k.removeprefix("g.") for k in first if k.startswith("g.")]
     m_ref = float(first["flutter_mach"][0]) or 1.0
 
     def h(Z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        out = kernel_outputs(problem, Z * scale, params, workers=workers)
+        out = kernel_outputs(problem, Z * scale, params, workers=workers, memo=memo)
         g = np.stack([out[f"g.{n}"] for n in names], axis=1)
         return -out["flutter_mach"] / m_ref, g
 
     nlp = BatchedNLP(h, problem.design.lower / scale, problem.design.upper / scale)
     res, history = run_optimizer(nlp, start / scale, opts, lambda f: -f * m_ref, log=log,
+                                 evaluations=lambda: memo.analyses,
                                  desc="deterministic optimizer")
+    nfev = memo.analyses  # the start design and the optimizer's points
     x = np.clip(res.x * scale, problem.design.lower, problem.design.upper)
     with stage("optimum"):
         outputs = kernel_outputs(problem, x[None, :], params)
@@ -113,10 +118,10 @@ def _optimize(problem: Problem, opts: StudyOptions, x0: np.ndarray | None,
     feasible = is_feasible(constraints)
     log.info("deterministic optimum: flutter Mach %.8g, %s, %d analyses, %.2f s",
              responses["flutter_mach"], "feasible" if feasible else "infeasible",
-             nlp.n_points, time.perf_counter() - t0)
+             nfev, time.perf_counter() - t0)
     return StudyResult(
         mode="deterministic", problem=problem, x=x, objective=responses["flutter_mach"],
         responses=responses, constraints=constraints, feasible=feasible,
         success=bool(res.success), status=int(res.status), message=str(res.message),
-        nit=int(res.nit), nfev=nlp.n_points, njev=int(res.get("njev", 0)), history=history,
+        nit=int(res.nit), nfev=nfev, njev=int(res.get("njev", 0)), history=history,
         seconds=time.perf_counter() - t0, options=opts.to_dict())

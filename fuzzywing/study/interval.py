@@ -24,7 +24,7 @@ from fuzzywing.problem import Problem
 from fuzzywing.study import record as _record
 from fuzzywing.study._driver import run_optimizer
 from fuzzywing.study._progress import chunks, progress_bar
-from fuzzywing.study.deterministic import FEAS_TOL, constraint_names, is_feasible
+from fuzzywing.study.deterministic import FEAS_TOL, is_feasible
 from fuzzywing.study.model import (
     KernelModel,
     design_fuzzy,
@@ -33,7 +33,13 @@ from fuzzywing.study.model import (
 )
 from fuzzywing.study.nlp import BatchedNLP
 from fuzzywing.study.options import StudyOptions
-from fuzzywing.study.parallel import Workers, study_workers
+from fuzzywing.study.parallel import (
+    CallMemo,
+    Workers,
+    problem_blob,
+    problem_from_blob,
+    study_workers,
+)
 from fuzzywing.study.record import EvaluationRecord, open_record, stage
 from fuzzywing.study.result import StudyResult
 from uncertainty import FuzzyAlphaCut, FuzzyNumber, Interval
@@ -72,18 +78,20 @@ def _box(problem: Problem, x: np.ndarray, alpha: float, keys: tuple[str, ...]
 
 
 def interval_responses(problem: Problem, x: np.ndarray, opts: StudyOptions,
-                       workers: Workers | None = None, *, final: bool = True
+                       workers: Workers | None = None, *, final: bool = True,
+                       memo: CallMemo | None = None
                        ) -> tuple[dict[str, tuple[float, float]], int, Any]:
     """Bounds of every output over the alpha-cut box about design ``x`` [SI].
 
     ``final=False`` marks a box the optimizer visits on its way: it is propagated with
     ``opts.propagation_options``; a final box with the method's defaults. Returns the bounds by
-    output name, the model evaluations spent and the propagation result (``None`` where the
-    box is a point).
+    output name, the model evaluations the propagation asked for and the propagation result
+    (``None`` where the box is a point). ``memo`` answers the kernel calls made before with
+    the same inputs (:class:`~fuzzywing.study.parallel.CallMemo`).
     """
     keys = uncertain_parameters(problem, opts.uncertain)
     inputs = _box(problem, x, opts.alpha, keys)
-    model = KernelModel(problem, x, workers=workers)
+    model = KernelModel(problem, x, workers=workers, memo=memo)
     if not any(isinstance(v, Interval) for v in inputs.values()):
         out = model({k: np.array([v]) for k, v in inputs.items()})
         return {k: (float(v[0]), float(v[0])) for k, v in out.items()}, 1, None
@@ -95,13 +103,15 @@ def interval_responses(problem: Problem, x: np.ndarray, opts: StudyOptions,
     return bounds, int(res.nfev), res
 
 
-def _box_task(problem: Problem, x: np.ndarray, opts: StudyOptions, collect: bool = False
+def _box_task(blob: bytes, x: np.ndarray, opts: StudyOptions, collect: bool = False
               ) -> tuple[dict[str, tuple[float, float]], int, list[_record.Batch]]:
     """One box the optimizer visits, propagated in a worker.
 
+    ``blob`` is the problem as :func:`~fuzzywing.study.parallel.problem_blob` pickles it.
     Returns its bounds, its kernel samples and, with ``collect``, its kernel calls, which the
     parent writes to its record (the parent is the record's only writer).
     """
+    problem = problem_from_blob(blob)
     if not collect:
         bounds, n, _ = interval_responses(problem, x, opts, final=False)
         return bounds, n, []
@@ -150,16 +160,20 @@ def _optimize(problem: Problem, opts: StudyOptions, x0: np.ndarray | None,
              opts.alpha, opts.propagation, opts.method)
     scale = problem.design.x0
     start = scale if x0 is None else np.asarray(x0, float)
-    with stage("start"):
-        names = constraint_names(problem)
-    evaluations = 0
-
+    evaluations = 0  # kernel samples of the start box and the optimizer's boxes
     per_box = 0  # kernel samples of one box propagation
+    # the kernel calls of the boxes propagated one at a time, here: the optimizer asks first
+    # for the start box, propagated here to scale the objective, and the memo answers it (a
+    # box of a finite-difference batch may run whole on a worker instead, another call)
+    memo = CallMemo()
 
-    def bounds_at(x: np.ndarray, final: bool = False) -> dict[str, tuple[float, float]]:
+    def bounds_at(x: np.ndarray, final: bool = False, alone: bool = False
+                  ) -> dict[str, tuple[float, float]]:
         nonlocal evaluations, per_box
-        b, n, _ = interval_responses(problem, x, opts, workers, final=final)
-        evaluations += n
+        before = memo.analyses
+        b, n, _ = interval_responses(problem, x, opts, workers, final=final,
+                                     memo=memo if alone else None)
+        evaluations += memo.analyses - before if alone else n
         per_box = n
         return b
 
@@ -173,11 +187,12 @@ def _optimize(problem: Problem, opts: StudyOptions, x0: np.ndarray | None,
             if workers is None or len(xs) < 2 or per_box >= workers.count * workers.min_piece:
                 found = []
                 for x in xs:
-                    found.append(bounds_at(x))
+                    found.append(bounds_at(x, alone=len(xs) == 1))
                     bar.update()
                 return found
             collect = _record.active()
-            futures = [workers.executor.submit(_box_task, problem, x, opts, collect)
+            blob = problem_blob(problem)
+            futures = [workers.executor.submit(_box_task, blob, x, opts, collect)
                        for x in xs]
             out = []
             for f in futures:  # in order: the record's rows do not depend on the timing
@@ -191,7 +206,8 @@ def _optimize(problem: Problem, opts: StudyOptions, x0: np.ndarray | None,
             bar.close()
 
     with stage("start"):
-        b0 = bounds_at(start)
+        b0 = bounds_at(start, alone=True)
+    names = [k.removeprefix("g.") for k in b0 if k.startswith("g.")]  # the kernel's order
     m_ref = abs(_ordering(*b0["flutter_mach"], opts)) or 1.0
 
     seen: dict[bytes, tuple[float, float]] = {}  # scaled point -> its flutter-Mach bounds
@@ -258,14 +274,14 @@ def check_box(problem: Problem, x: np.ndarray, opts: StudyOptions, names: list[s
     samples = {k: (rng.uniform(v.lo.item(), v.hi.item(), n) if isinstance(v, Interval)
                    else np.full(n, v)) for k, v in inputs.items()}
     model = KernelModel(problem, x, workers=workers)  # the propagations' input split
-    # in batches, for the progress bar: the points are independent, so the outputs are those
-    # of one call (to rounding, as on workers)
+    # in batches, for the progress bar, sent ahead to the workers: the points are
+    # independent, so the outputs are those of one call (to rounding, as on workers)
     parts = []
     pieces = chunks(n)
     with progress_bar(opts.progress, len(pieces), "box check", leave=False, unit="batch",
                       at_least=2) as bar:
-        for sl in pieces:
-            parts.append(model({k: v[sl] for k, v in samples.items()}))
+        for out in model.batches([{k: v[sl] for k, v in samples.items()} for sl in pieces]):
+            parts.append(out)
             bar.update()
     out = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
     g = np.stack([out[f"g.{nm}"] for nm in names], axis=1)

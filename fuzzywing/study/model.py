@@ -9,7 +9,7 @@ tables. This is the one protocol every uncertainty mode and propagation method c
 from __future__ import annotations
 
 import re
-from collections.abc import Container, Iterable, Mapping, Sequence
+from collections.abc import Container, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -108,16 +108,20 @@ class KernelModel:
         Overrides of the problem's ``[options]`` passed to the kernel.
     workers : Workers, optional
         Worker processes for large batches (:mod:`fuzzywing.study.parallel`).
+    memo : CallMemo, optional
+        Answers a call made before with the same inputs
+        (:class:`fuzzywing.study.parallel.CallMemo`).
     """
 
     problem: Problem
     x: np.ndarray | None = None
     options: Mapping[str, object] | None = None
     workers: Any = None
+    memo: Any = None
     n_evaluations: int = field(default=0, init=False)
 
-    def __call__(self, inputs: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
-        """Evaluate the kernel on a batch of inputs; returns the float outputs (B,)."""
+    def _batch(self, inputs: Mapping[str, np.ndarray]) -> tuple[np.ndarray, dict[str, Any]]:
+        """The designs (B, n_x) and parameters of a batch of inputs."""
         names = self.problem.design.names
         base = self.problem.design.x0 if self.x is None else np.asarray(self.x, float)
         arrays = {k: np.atleast_1d(np.asarray(v, dtype=float)) for k, v in inputs.items()}
@@ -132,11 +136,30 @@ class KernelModel:
                 x[:, names.index(key[len(DESIGN_PREFIX):])] = value
             else:
                 params[key] = value
-        self.n_evaluations += b
+        return x, params
+
+    def __call__(self, inputs: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """Evaluate the kernel on a batch of inputs; returns the float outputs (B,)."""
+        x, params = self._batch(inputs)
+        self.n_evaluations += x.shape[0]
         from fuzzywing.study.parallel import kernel_outputs  # it imports this module
 
         return kernel_outputs(self.problem, x, params, options=self.options,
-                              workers=self.workers)
+                              workers=self.workers, memo=self.memo)
+
+    def batches(self, inputs: Iterable[Mapping[str, np.ndarray]]
+                ) -> Iterator[dict[str, np.ndarray]]:
+        """:meth:`__call__` of each batch of ``inputs``, in order, the pieces sent ahead.
+
+        :func:`fuzzywing.study.parallel.kernel_batches`: the workers go from one batch to the
+        next without waiting for this process; the outputs are those of one call per batch.
+        """
+        from fuzzywing.study.parallel import kernel_batches  # it imports this module
+
+        calls = [self._batch(i) for i in inputs]
+        self.n_evaluations += sum(x.shape[0] for x, _ in calls)
+        yield from kernel_batches(self.problem, calls, options=self.options,
+                                  workers=self.workers, memo=self.memo)
 
 
 #: Parameters one value of which serves a whole batch: one runway profile is rolled over by

@@ -25,11 +25,17 @@ from scipy import stats
 from fuzzywing.problem import Problem
 from fuzzywing.study._driver import run_optimizer
 from fuzzywing.study._progress import chunks, progress_bar
-from fuzzywing.study.deterministic import constraint_names, is_feasible
+from fuzzywing.study.deterministic import is_feasible
 from fuzzywing.study.model import DESIGN_PREFIX, uncertain_parameters
 from fuzzywing.study.nlp import BatchedNLP
 from fuzzywing.study.options import StudyOptions
-from fuzzywing.study.parallel import Workers, kernel_outputs, study_workers
+from fuzzywing.study.parallel import (
+    CallMemo,
+    Workers,
+    kernel_batches,
+    kernel_outputs,
+    study_workers,
+)
 from fuzzywing.study.record import EvaluationRecord, open_record, stage
 from fuzzywing.study.result import StudyResult
 from uncertainty import MonteCarlo, wilson_interval
@@ -63,15 +69,16 @@ class _Samples:
         self.params = {k: drawn[k] for k in params}
         self.n = n
 
-    def evaluate(self, problem: Problem, X: np.ndarray, names: list[str],
-                 workers: Workers | None = None, progress: bool = False,
-                 desc: str = "Monte Carlo") -> tuple[np.ndarray, np.ndarray]:
-        """Flutter Mach (D, n) and constraints (D, n, m) at designs ``X`` (D, n_x).
+    def outputs(self, problem: Problem, X: np.ndarray, workers: Workers | None = None,
+                progress: bool = False, desc: str = "Monte Carlo",
+                memo: CallMemo | None = None) -> dict[str, np.ndarray]:
+        """Kernel outputs (D * n,) of the samples about the designs ``X`` (D, n_x), by design.
 
         The ``D * n`` points go to the kernel in batches of at most
         :data:`~fuzzywing.study._progress.CHUNK` (a progress bar ticks per batch when
-        ``progress``); the points are independent, so the outputs are those of one call (to
-        rounding, as on workers).
+        ``progress``), sent ahead to the workers; the points are independent, so the
+        outputs are those of one call (to rounding, as on workers). ``memo`` answers a batch
+        evaluated before (:class:`~fuzzywing.study.parallel.CallMemo`).
         """
         d = X.shape[0]
         xs = (X[:, None, :] + self.offsets[None, :, :]).reshape(d * self.n, -1)
@@ -81,13 +88,27 @@ class _Samples:
         parts = []
         with progress_bar(progress, len(pieces), desc, leave=False, unit="batch",
                           at_least=2) as bar:
-            for sl in pieces:
-                parts.append(kernel_outputs(problem, xs[sl], {k: v[sl] for k, v in
-                                                              params.items()},
-                                            workers=workers))
+            for out in kernel_batches(problem, [(xs[sl], {k: v[sl] for k, v in params.items()})
+                                                for sl in pieces], workers=workers, memo=memo):
+                parts.append(out)
                 bar.update()
-        out = parts[0] if len(parts) == 1 else \
+        return parts[0] if len(parts) == 1 else \
             {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+
+    def evaluate(self, problem: Problem, X: np.ndarray, names: list[str],
+                 workers: Workers | None = None, progress: bool = False,
+                 desc: str = "Monte Carlo", memo: CallMemo | None = None
+                 ) -> tuple[np.ndarray, np.ndarray]:
+        """Flutter Mach (D, n) and constraints (D, n, m) at designs ``X`` (D, n_x).
+
+        The samples of :meth:`outputs`.
+        """
+        out = self.outputs(problem, X, workers, progress, desc, memo)
+        return self.split(out, X.shape[0], names)
+
+    def split(self, out: dict[str, np.ndarray], d: int, names: list[str]
+              ) -> tuple[np.ndarray, np.ndarray]:
+        """Flutter Mach (D, n) and constraints (D, n, m) of the :meth:`outputs` of D designs."""
         m = out["flutter_mach"].reshape(d, self.n)
         g = np.stack([out[f"g.{nm}"] for nm in names], axis=1).reshape(d, self.n, -1)
         return m, g
@@ -136,13 +157,17 @@ def _optimize(problem: Problem, opts: StudyOptions, x0: np.ndarray | None,
     crn = _Samples(problem, keys, opts.n_samples, opts.sampler, opts.seed)
     scale = problem.design.x0
     start = scale if x0 is None else np.asarray(x0, float)
+    # the optimizer asks first for the start design, evaluated here to scale the objective:
+    # the memo answers it (the kernel and the record see the start's samples once)
+    memo = CallMemo()
     with stage("start"):
-        names = constraint_names(problem)
-        m0, _ = crn.evaluate(problem, start[None, :], names, workers, opts.progress)
+        first = crn.outputs(problem, start[None, :], workers, opts.progress, memo=memo)
+    names = [k.removeprefix("g.") for k in first if k.startswith("g.")]  # the kernel's order
+    m0, _ = crn.split(first, 1, names)
     m_ref = abs(float(_statistic(m0, opts)[0])) or 1.0
 
     def h(Z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        m, g = crn.evaluate(problem, Z * scale, names, workers)
+        m, g = crn.evaluate(problem, Z * scale, names, workers, memo=memo)
         return -_statistic(m, opts) / m_ref, _chance(g, opts, reliability)
 
     tol = problem.design.tolerance
@@ -151,17 +176,20 @@ def _optimize(problem: Problem, opts: StudyOptions, x0: np.ndarray | None,
     nlp = BatchedNLP(h, lower, upper)
     res, history = run_optimizer(
         nlp, np.clip(start / scale, lower, upper), opts, lambda f: -f * m_ref, log=log,
-        evaluations=lambda: (nlp.n_points + 1) * opts.n_samples,
-        desc="probabilistic optimizer")
+        evaluations=lambda: memo.analyses, desc="probabilistic optimizer")
+    nfev = memo.analyses  # the samples of the start and of the optimizer's points
     x = np.clip(res.x * scale, lower * scale, upper * scale)
+    # the optimum's samples, evaluated once: their statistics and, below, their means
+    at_optimum = CallMemo()
     with stage("optimum"):
-        m, g = crn.evaluate(problem, x[None, :], names, workers, opts.progress)
+        m, g = crn.evaluate(problem, x[None, :], names, workers, opts.progress,
+                            memo=at_optimum)
     surrogate = _chance(g, opts, reliability)[0]
     constraints = {nm: float(v) for nm, v in zip(names, surrogate, strict=True)}
     with stage("check"):
         check = recheck(problem, x, opts, names, keys, reliability, workers)
     with stage("optimum"):
-        responses = sample_means(problem, x, crn, workers)
+        responses = sample_means(problem, x, crn, workers, memo=at_optimum)
     responses["flutter_mach_std"] = float(m.std(ddof=1))
     feasible = is_feasible(constraints) and all(p["ci"][1] >= reliability
                                                 for p in check["probability"].values())
@@ -174,16 +202,22 @@ def _optimize(problem: Problem, opts: StudyOptions, x0: np.ndarray | None,
         mode="probabilistic", problem=problem, x=x, objective=float(_statistic(m, opts)[0]),
         responses=responses, constraints=constraints, feasible=feasible,
         success=bool(res.success), status=int(res.status), message=str(res.message),
-        nit=int(res.nit), nfev=nlp.n_points * opts.n_samples + opts.n_samples,
+        nit=int(res.nit), nfev=nfev,
         njev=int(res.get("njev", 0)), history=history, seconds=time.perf_counter() - t0,
         options={**opts.to_dict(), "reliability": reliability}, check=check)
 
 
 def sample_means(problem: Problem, x: np.ndarray, crn: _Samples,
-                 workers: Workers | None = None) -> dict[str, Any]:
-    """Sample mean of every response at design ``x`` over the inner sample [SI]."""
+                 workers: Workers | None = None, memo: CallMemo | None = None
+                 ) -> dict[str, Any]:
+    """Sample mean of every response at design ``x`` over the inner sample [SI].
+
+    One kernel call on the whole sample; ``memo`` answers it when the study has just made the
+    same call (a sample of at most :data:`~fuzzywing.study._progress.CHUNK` points evaluated
+    by :meth:`_Samples.evaluate`).
+    """
     xs = np.clip(x[None, :] + crn.offsets, problem.design.lower, problem.design.upper)
-    out = kernel_outputs(problem, xs, crn.params, workers=workers)
+    out = kernel_outputs(problem, xs, crn.params, workers=workers, memo=memo)
     return {k: float(v.mean()) for k, v in out.items() if not k.startswith("g.")}
 
 

@@ -10,9 +10,11 @@ Columns, in this order:
 - ``call``: number of the kernel call the row came from, from 1 (a resumed file goes on
   counting);
 - ``point``: the row's place in its call's batch, from 0;
-- ``stage``: what the call was for: ``start`` (the start design, the constraint names),
-  ``optimizer`` (the points the optimizer asks for), ``optimum`` (the final evaluation at the
-  optimum) or ``check`` (the independent re-check sample);
+- ``stage``: what the call was for: ``start`` (the start design, which names the constraints
+  and scales the objective), ``optimizer`` (the points the optimizer asks for; its first, the
+  start design, is not analysed again: :class:`~fuzzywing.study.parallel.CallMemo`),
+  ``optimum`` (the final evaluation at the optimum) or ``check`` (the independent re-check
+  sample);
 - the tags, columns of the caller's choice (the sweep adds ``alpha``, the level);
 - the design variables, ``<name> [<unit>]`` in the paper's unit of each (``T [ft]``);
 - the parameters the study treats as uncertain, ``<key> [<unit>]`` in the unit of the problem
@@ -42,6 +44,7 @@ import csv
 import io
 import logging
 import os
+import re
 import threading
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from contextlib import AbstractContextManager, contextmanager, nullcontext
@@ -68,6 +71,8 @@ RECORD_NAME = "evaluations.csv"
 STAGES = ("start", "optimizer", "optimum", "check")
 #: Leading columns of every record, before the tags.
 FIXED = ("call", "point", "stage")
+#: A stage name that csv writes as it is (no delimiter, quote or line break to quote).
+_PLAIN = re.compile(r"[\w.\-]*")
 
 
 @dataclass(frozen=True)
@@ -303,8 +308,8 @@ class EvaluationRecord:
                                  f"{list(self._outputs)} then {list(batch.outputs)}")
         b = batch.size
         call = self._first_call + self.n_calls
-        cols: list[np.ndarray | list[Any]] = [
-            np.full(b, call), np.arange(b), [batch.stage or ""] * b]
+        stage_name = batch.stage or ""
+        cols: list[np.ndarray] = []  # the numbers after the fixed columns
         for t in self.tags:
             cols.append(np.full(b, float(self._tag_values.get(t, np.nan))))
         for i, v in enumerate(self.problem.design.variables):
@@ -317,9 +322,16 @@ class EvaluationRecord:
             unit = batch.units.get(k, "")
             out = batch.outputs[k]
             cols.append(np.asarray(from_si(out, unit) if unit else out))
-        # tolist() gives Python ints and floats, which csv writes as repr: shortest round trip
-        listed = [c.tolist() if isinstance(c, np.ndarray) else c for c in cols]
-        writer.writerows(zip(*listed, strict=True))
+        if _PLAIN.fullmatch(stage_name):
+            # each cell as csv.writer writes it -- tolist() gives Python floats, written by
+            # repr (the shortest round trip) -- but column by column, a quarter faster than
+            # the writer's cell by cell; no cell needs quoting (numbers, a plain stage name)
+            cells = [[str(call)] * b, list(map(str, range(b))), [stage_name] * b]
+            cells += [list(map(repr, c.tolist())) for c in cols]
+            text.write("".join(f"{line}\n" for line in map(",".join, zip(*cells, strict=True))))
+        else:
+            writer.writerows(zip([call] * b, range(b), [stage_name] * b,
+                                 *(c.tolist() for c in cols), strict=True))
         _append(self.path, text.getvalue().encode("utf-8"))
         self.n_calls += 1
         self.n_rows += b

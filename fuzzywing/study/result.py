@@ -89,7 +89,10 @@ class StudyResult:
     feasible : bool
         Every constraint satisfied (to ``1e-6``) by the final check.
     success, status, message, nit, nfev, njev
-        From the optimizer (``nfev`` counts kernel analyses, one per design or sample).
+        From the optimizer. ``nfev`` counts the kernel analyses of the start design and of
+        the optimizer's points, one per design or sample (the optimizer's first point is the
+        start design, analysed once); the interval study's final box is included, the
+        re-check samples are not.
     history : pandas.DataFrame
         One row per iteration: ``iteration``, ``flutter_mach`` (the statistic), ``maxcv``.
     seconds : float

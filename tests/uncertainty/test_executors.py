@@ -98,3 +98,35 @@ def test_process_pool_runs_spawned_single_threaded_workers():
     with pytest.raises(InputError, match="positive integer"):
         with process_pool(0):
             pass
+
+
+def _warm_up():
+    """Run in each worker of a pool as it starts (module level: it is pickled)."""
+    import os
+
+    os.environ["UNCERTAINTY_TEST_WARMED"] = str(os.getpid())
+
+
+def _environment():
+    import os
+
+    return dict(os.environ)
+
+
+def test_process_pool_workers_start_warmed_up_with_their_environment():
+    import os
+
+    from uncertainty import process_pool
+    from uncertainty.executors import REUSE_MEMORY_ENV, WORKER_ENV
+
+    assert set(REUSE_MEMORY_ENV) <= set(WORKER_ENV)
+    before = {k: os.environ.get(k) for k in WORKER_ENV}
+    with process_pool(2, warm_up=_warm_up) as pool:
+        # the block is entered with the processes started, not necessarily ready
+        assert len(pool._processes) == 2
+        assert {k: os.environ.get(k) for k in WORKER_ENV} == before
+        seen = [pool.submit(_environment).result() for _ in range(8)]
+    for env in seen:
+        assert {k: env.get(k) for k in WORKER_ENV} == WORKER_ENV
+        assert env["UNCERTAINTY_TEST_WARMED"] != str(os.getpid())  # each worker ran it
+    assert "UNCERTAINTY_TEST_WARMED" not in os.environ

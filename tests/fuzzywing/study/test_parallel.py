@@ -13,15 +13,15 @@ from fuzzywing.study.parallel import MIN_PIECE, Workers, kernel_outputs, worker_
 class _CountingExecutor(Executor):
     """Runs tasks at once in this process and counts the samples of each piece it is sent.
 
-    The splitting without processes; a submission is a group of tasks
-    ``(problem, x, params, options)`` (:func:`uncertainty.run_tasks`).
+    The splitting without processes; a submission is one piece ``(problem, x, params,
+    options)``, the problem pickled.
     """
 
     def __init__(self):
         self.calls = []
 
     def submit(self, fn, /, *args, **kwargs):
-        self.calls.extend(task[1].shape[0] for task in args[2])
+        self.calls.append(args[1].shape[0])
         f = Future()
         f.set_result(fn(*args, **kwargs))
         return f

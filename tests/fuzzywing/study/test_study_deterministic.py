@@ -91,9 +91,9 @@ def test_the_nominal_parameters_come_from_the_deterministic_mode(example1, monke
         seen.append(out)
         return out
 
-    def spy_kernel(problem, xs, params=None, workers=None):
+    def spy_kernel(problem, xs, params=None, **kwargs):
         calls.append(params)
-        return kernel(problem, xs, params, workers=workers)
+        return kernel(problem, xs, params, **kwargs)
 
     monkeypatch.setattr(Deterministic, "values", spy_values)
     monkeypatch.setattr(det, "kernel_outputs", spy_kernel)

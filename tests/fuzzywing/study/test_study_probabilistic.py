@@ -43,23 +43,23 @@ def test_the_samples_reach_the_kernel_through_the_monte_carlo_mode(example1, mon
     # design, then the independent re-check)
     import numpy as np
 
-    import fuzzywing.study.probabilistic as prob
+    import fuzzywing.study.parallel as parallel
     from uncertainty import MonteCarlo
 
     draws, calls = [], []
-    draw, kernel = MonteCarlo.draw, prob.kernel_outputs
+    draw, kernel = MonteCarlo.draw, parallel.analyze
 
     def spy_draw(self, inputs):
         out = draw(self, inputs)
         draws.append(out)
         return out
 
-    def spy_kernel(problem, xs, params, workers=None):
+    def spy_kernel(problem, x=None, params=None, **kwargs):  # the study layer's kernel calls
         calls.append(params)
-        return kernel(problem, xs, params, workers=workers)
+        return kernel(problem, x=x, params=params, **kwargs)
 
     monkeypatch.setattr(MonteCarlo, "draw", spy_draw)
-    monkeypatch.setattr(prob, "kernel_outputs", spy_kernel)
+    monkeypatch.setattr(parallel, "analyze", spy_kernel)
     opts = StudyOptions(n_samples=16, recheck_samples=40, maxiter=2)
     optimize_probabilistic(example1, opts)
     assert [len(next(iter(d.values()))) for d in draws] == [16, 40]

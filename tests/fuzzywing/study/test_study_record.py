@@ -80,8 +80,10 @@ def test_deterministic_record_has_a_row_per_kernel_evaluation(deterministic):
     res, df, sizes = deterministic
     _assert_rows_are_the_kernel_calls(df, sizes)
     _assert_numbers(df)
-    # the optimizer's points are the analyses the study reports, plus the start and optimum
-    assert (df["stage"] == "optimizer").sum() == res.nfev
+    # the start design (the optimizer's first point, analysed once) and the optimizer's
+    # other points are the analyses the study reports; the optimum's follows
+    assert df["stage"].isin(["start", "optimizer"]).sum() == res.nfev
+    assert (df["stage"] == "start").sum() == 1
     assert df["stage"].tolist()[0] == "start" and df["stage"].tolist()[-1] == "optimum"
 
 
@@ -123,8 +125,10 @@ def test_interval_record_counts_every_vertex(interval):
     _assert_rows_are_the_kernel_calls(df, sizes)
     _assert_numbers(df)
     assert (df["stage"] == "check").sum() == res.check["samples"] == 20
-    # the boxes' vertices (start, optimizer, final box) are the analyses the study reports
-    assert df["stage"].isin(["optimizer", "optimum"]).sum() + 4 == res.nfev
+    # the boxes' vertices (start, optimizer, final box) are the analyses the study reports;
+    # the start box is the optimizer's first, propagated once
+    assert df["stage"].isin(["start", "optimizer", "optimum"]).sum() == res.nfev
+    assert (df["stage"] == "start").sum() == 4
 
 
 def test_interval_optimum_rows_span_the_reported_intervals(interval):
@@ -175,8 +179,10 @@ def test_probabilistic_record_counts_every_sample(probabilistic):
     res, df, sizes = probabilistic
     _assert_rows_are_the_kernel_calls(df, sizes)
     _assert_numbers(df)
-    # the Monte Carlo samples of the start and the optimizer are the analyses reported
-    assert (df["stage"] == "optimizer").sum() + 8 == res.nfev
+    # the Monte Carlo samples of the start (the optimizer's first point, analysed once) and
+    # of the optimizer are the analyses reported
+    assert df["stage"].isin(["start", "optimizer"]).sum() == res.nfev
+    assert (df["stage"] == "start").sum() == 8
 
 
 def test_probabilistic_rows_give_the_reported_statistics(probabilistic):
@@ -185,10 +191,13 @@ def test_probabilistic_rows_give_the_reported_statistics(probabilistic):
     assert len(check) == res.check["samples"] == 30
     for name, p in res.check["probability"].items():
         assert np.count_nonzero(check[f"g.{name}"] <= 0.0) / 30 == p["estimate"], name
-    # the last call: the inner sample about the optimum, whose means are the responses
-    means = df[df["call"] == df["call"].max()]
-    assert len(means) == 8 and set(means["stage"]) == {"optimum"}
+    # the inner sample about the optimum, one call, whose means are the responses (the
+    # statistics of the optimum come from the same call)
+    means = df[df["stage"] == "optimum"]
+    assert len(means) == 8 and means["call"].nunique() == 1
     assert np.mean(means["flutter_mach"].to_numpy()) == res.responses["flutter_mach"]
+    assert np.std(means["flutter_mach"].to_numpy(), ddof=1) == pytest.approx(
+        res.responses["flutter_mach_std"], rel=1e-15)
     # the samples' parameters vary (the record holds what was evaluated, not the nominal)
     assert check["material.youngs_modulus [psi]"].nunique() == 30
 
@@ -409,7 +418,7 @@ def test_optimize_writes_the_record_into_out(tmp_path, monkeypatch, capsys):
     df = pd.read_csv(tmp_path / "evaluations.csv")
     _assert_rows_are_the_kernel_calls(df, sizes)
     summary = json.loads((tmp_path / "result.json").read_text())
-    assert (df["stage"] == "optimizer").sum() == summary["nfev"]
+    assert df["stage"].isin(["start", "optimizer"]).sum() == summary["nfev"]
     assert df.iloc[-1]["flutter_mach"] == summary["flutter_mach"]
     # stderr holds the "wrote FILE" lines only, one per file written (no bar off a terminal)
     err = capsys.readouterr().err.splitlines()
