@@ -207,7 +207,9 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
        the imaginary axis; and ``p(0) = det K``, zero when a real root is at 0): where the
        cubic dips below :data:`DIP_FRACTION` of the smaller end value
        inside the cell, the cell is split into ``REFINE_POINTS + 1`` sub-cells whose counts
-       are taken, and the test repeats on them, :data:`REFINE_LEVELS` deep. The earliest
+       are taken, and the test repeats on them, :data:`REFINE_LEVELS` deep. The cell of the
+       first unstable grid point is refined the same way, since a hump before the crossing
+       there would leave its lower end (and perhaps its midpoint) stable. The earliest
        unstable point found brackets the crossing.
     3. **Locate.** The bracket is halved on the count until exactly one margin changes
        sign across it with the count of a single crossing (2 roots for flutter, 1 for
@@ -249,16 +251,21 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
     flags[:, :reach - 1] = _dip_flags(margins[:, :reach].transpose(0, 2, 1)).any(axis=0)
     flags &= np.arange(g - 1)[None, :] < (stop - 1)[:, None]
     flags[unstable0] = False
+    # the cell of the first unstable grid point is refined too: a hump before the crossing
+    # there leaves its lower end and perhaps its midpoint stable, and halving on the count
+    # would step over it
+    first_cell = np.flatnonzero(has)
+    flags[first_cell, stop[first_cell] - 1] = True
     kk, cc = np.nonzero(flags)
     if kk.size:
         s, found_brk, nf = _guard(system, kk, grid[cc], grid[cc + 1],
                                   np.stack([flut[cc, kk], flut[cc + 1, kk]], axis=1),
                                   np.stack([div[cc, kk], div[cc + 1, kk]], axis=1), method, 1)
         nfev += nf
-        for i in np.unique(s):  # the earliest bracket of each sample
+        for i in np.unique(s):  # the bracket of each sample's earliest unstable point
             rows = found_brk[s == i]
-            row = rows[np.argmin(rows[:, 0])]
-            if not has[i] or row[0] < brk[i, 0]:
+            row = rows[np.argmin(rows[:, 1])]
+            if not has[i] or row[1] < brk[i, 1]:
                 brk[i], has[i] = row, True
     mach = np.full(b, np.nan)
     kind = np.zeros(b, int)
@@ -362,14 +369,16 @@ def _find_one(system: AeroelasticSystem, grid: np.ndarray, method: str, xtol: fl
     # the hump guard on the stable stretch: cells whose both ends are stable
     reach = min(g, k + 2)
     cc = np.logical_or.reduce(_dip_flags(margins[:, :reach, 0]), axis=0)[:k - 1].nonzero()[0]
+    if k < g:  # and the cell of the first unstable grid point (as in find_flutter)
+        cc = np.append(cc, k - 1)
     if cc.size:
         _, rows, nf = _guard(system, np.zeros(cc.size, int), grid[cc], grid[cc + 1],
                              np.stack([f[cc], f[cc + 1]], axis=1),
                              np.stack([d[cc], d[cc + 1]], axis=1), method, 1)
         nfev += nf
-        if rows.shape[0]:  # the earliest bracket found
-            row = rows[np.argmin(rows[:, 0])]
-            if brk is None or row[0] < brk[0]:
+        if rows.shape[0]:  # the bracket of the earliest unstable point found
+            row = rows[np.argmin(rows[:, 1])]
+            if brk is None or row[1] < brk[1]:
                 brk = tuple(row)
     if brk is None:
         return _result_one(system, None, math.nan, 0, STABLE_TO_LIMIT, nfev, mach_min,

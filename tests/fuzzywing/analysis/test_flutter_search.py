@@ -22,6 +22,7 @@ from fuzzywing.analysis.flutter import (
     flutter_search_options,
     flutter_system,
 )
+from fuzzywing.analysis.flutter.result import FLUTTER as FLUTTER_KIND
 from fuzzywing.exceptions import DomainError
 from fuzzywing.kernel import analysis_context
 
@@ -284,3 +285,19 @@ def test_a_designs_flutter_does_not_depend_on_its_batch(name):
         batch = np.vstack([others[:b // 2], d.x0, others[b // 2:b - 1]])
         r = fw.analyze(problem, batch, analyses=("flutter",))
         assert r["flutter_mach"][b // 2] == pytest.approx(alone, rel=1e-12, abs=0)
+
+
+@pytest.mark.parametrize("batch", [1, 3])
+def test_a_hump_before_a_crossing_in_the_same_cell_is_the_first_crossing(batch):
+    # Mode 0's damping d0 = (M - 2.05)(M - 2.12) is negative on (2.05, 2.12) only: a hump.
+    # Mode 1's d1 = 2.2 - M goes unstable at 2.2 and stays so. Both lie in the grid cell
+    # [2.0, 2.25] (step 0.25 from 1.0), whose upper end is unstable (mode 1) and whose midpoint
+    # 2.125 is stable, so halving on the count alone would step over the hump. Closed form
+    # (decoupled modes): the first crossing is at 2.05, mode 0's, a flutter crossing.
+    p = np.zeros((batch, 2, 3))
+    p[:, 0] = [2.05 * 2.12, -(2.05 + 2.12), 1.0]
+    p[:, 1] = [2.2, -1.0, 0.0]
+    r = find_flutter(decoupled(np.tile([1.0, 3.0], (batch, 1)), p), mach_min=1.0, mach_max=4.0)
+    assert np.all(r.found)
+    np.testing.assert_allclose(r.mach, 2.05, rtol=1e-8)
+    assert np.all(r.kind == FLUTTER_KIND)
