@@ -4,9 +4,10 @@ from __future__ import annotations
 
 from functools import lru_cache
 
+import numba
 import numpy as np
 
-from fuzzywing.analysis.flutter.margins import _evaluate
+from fuzzywing.analysis.flutter.margins import _evaluate_points
 from fuzzywing.analysis.flutter.system import AeroelasticSystem
 
 __all__ = ["DIP_FRACTION", "REFINE_LEVELS", "REFINE_POINTS"]
@@ -31,6 +32,23 @@ DIP_FRACTION = 0.5
 #: both ends.
 _BRACKET = ("lo", "hi", "count_hi", "flutter_lo", "flutter_hi", "divergence_lo",
             "divergence_hi")
+
+
+#: The columns of :data:`_BRACKET` of a bracket's lower and upper end: its Mach number, flutter
+#: and divergence margin.
+_BELOW, _ABOVE = np.array([0, 3, 5]), np.array([1, 4, 6])
+
+
+#: The offsets of a cell's two ends in a sequence of points.
+_PAIR = np.array([0, 1])
+
+
+@lru_cache(maxsize=16)
+def _fractions(points: int) -> np.ndarray:
+    """The interior points ``1/(points + 1), ..., points/(points + 1)`` of a unit cell."""
+    out = np.arange(1, points + 1) / (points + 1)
+    out.flags.writeable = False
+    return out
 
 
 @lru_cache(maxsize=16)
@@ -63,12 +81,36 @@ def _cubic_maps(points: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return w[1].T, w[0].T, w[2].T
 
 
-@lru_cache(maxsize=64)
-def _windows(points: int) -> np.ndarray:
-    """Index (points - 3, 4) of the windows of four consecutive samples (read-only)."""
-    out = np.arange(points - 3)[:, None] + np.arange(4)[None, :]
-    out.flags.writeable = False
-    return out
+# error_model='numpy': a division by zero gives inf or NaN, as in numpy
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _dip_rows(values: np.ndarray, first: np.ndarray, inner: np.ndarray, last: np.ndarray,
+              fraction: float, out: np.ndarray) -> None:
+    """:func:`_dip_flags` of sequences (R, S), S >= 4, written into ``out`` (R, S - 1)."""
+    rows, s = values.shape
+    points = inner.shape[1]
+    for r in range(rows):
+        v = values[r]
+        for k in range(s - 1):
+            # the window of four samples around cell k: k-1..k+2, or the one at its end
+            if k == 0:
+                start, weights = 0, first
+            elif k == s - 2:
+                start, weights = s - 4, last
+            else:
+                start, weights = k - 1, inner
+            low = np.inf
+            nan = False
+            for q in range(points):
+                x = (v[start] * weights[0, q] + v[start + 1] * weights[1, q]
+                     + v[start + 2] * weights[2, q] + v[start + 3] * weights[3, q])
+                if np.isnan(x):
+                    nan = True
+                elif x < low:
+                    low = x
+            a, b = v[k], v[k + 1]
+            end = a if a < b else b
+            ends_nan = np.isnan(a) or np.isnan(b)
+            out[r, k] = nan or np.isinf(low) or (not ends_nan and low < fraction * end)
 
 
 def _dip_flags(values: np.ndarray) -> np.ndarray:
@@ -76,22 +118,18 @@ def _dip_flags(values: np.ndarray) -> np.ndarray:
 
     ``values`` are a positive margin at equally spaced points. A cell is flagged where the
     cubic through the four nearest samples dips inside it below :data:`DIP_FRACTION` of the
-    smaller end value (or to zero). Sequences of fewer than four points are interpolated
-    linearly, which cannot dip.
+    smaller end value (or to zero), or is not finite there. Sequences of fewer than four
+    points are interpolated linearly, which cannot dip.
     """
     s = values.shape[-1]
-    cells = s - 1
+    lead = values.shape[:-1]
+    out = np.zeros(lead + (s - 1,), bool)
     if s < 4:
-        return np.zeros(values.shape[:-1] + (cells,), bool)
-    first, inner, last = _cubic_maps(7)
-    # windows of four samples: cell k uses k-1..k+2, the first and the last cells the window at
-    # their end of the sequence
-    win = values[..., _windows(s)]  # (..., S-3, 4)
-    model = np.concatenate([win[..., :1, :] @ first, win @ inner, win[..., -1:, :] @ last],
-                           axis=-2)  # (..., S-1, 7)
-    ends = np.minimum(values[..., :-1], values[..., 1:])
-    low = np.minimum.reduce(model, axis=-1)
-    return (low < DIP_FRACTION * ends) | ~np.isfinite(low)
+        return out
+    first, inner, last = _cubic_maps(7)  # the cubic looked at on seven interior points
+    _dip_rows(np.ascontiguousarray(values.reshape(-1, s)), first, inner, last, DIP_FRACTION,
+              out.reshape(-1, s - 1))
+    return out
 
 
 def _guard(system: AeroelasticSystem, sample: np.ndarray, xlo: np.ndarray, xhi: np.ndarray,
@@ -107,30 +145,39 @@ def _guard(system: AeroelasticSystem, sample: np.ndarray, xlo: np.ndarray, xhi: 
     """
     r = REFINE_POINTS
     p = sample.size
-    t = np.arange(1, r + 1) / (r + 1)
-    pts = xlo[:, None] + (xhi - xlo)[:, None] * t[None, :]  # (P, r)
-    c, f, d = _evaluate(system.take(np.repeat(sample, r)), pts.ravel(), method)
-    nfev = 1
-    c, f, d = c.reshape(p, r), f.reshape(p, r), d.reshape(p, r)
-    xs = np.concatenate([xlo[:, None], pts, xhi[:, None]], axis=1)  # (P, r + 2)
+    pts = xlo[:, None] + (xhi - xlo)[:, None] * _fractions(r)  # (P, r)
+    c, f, d = _evaluate_points(system, np.repeat(sample, r), pts.ravel(), method)
+    c = c.reshape(p, r)
+    # each cell's points from end to end (P, r + 2): Mach number, flutter and divergence margin
+    seq = np.empty((3, p, r + 2))
+    seq[:, :, 0] = xlo, f_ends[:, 0], d_ends[:, 0]
+    seq[:, :, -1] = xhi, f_ends[:, 1], d_ends[:, 1]
+    seq[0, :, 1:-1] = pts
+    seq[1, :, 1:-1] = f.reshape(p, r)
+    seq[2, :, 1:-1] = d.reshape(p, r)
     unstable = c > 0
     hit = unstable.any(axis=1)
-    # index in xs of the first unstable point (r + 2, past the end, where none is)
-    first = np.where(hit, np.argmax(unstable, axis=1) + 1, r + 2)
-    seq_f = np.concatenate([f_ends[:, :1], f, f_ends[:, 1:]], axis=1)
-    seq_d = np.concatenate([d_ends[:, :1], d, d_ends[:, 1:]], axis=1)
-    h, j = np.flatnonzero(hit), first[hit]
-    out = [(sample[h], np.stack([xs[h, j - 1], xs[h, j], c[h, j - 1], seq_f[h, j - 1],
-                                 seq_f[h, j], seq_d[h, j - 1], seq_d[h, j]], axis=1))]
+    # index in the sequence of the first unstable point (r + 2, past the end, where none is)
+    first = np.where(hit, unstable.argmax(axis=1) + 1, r + 2)
+    h = np.flatnonzero(hit)
+    j = first[h]
+    # the brackets, rows of _BRACKET: both ends' Mach numbers and margins, the upper's count
+    table = np.empty((h.size, 7))
+    table[:, _BELOW] = seq[:, h, j - 1].T
+    table[:, _ABOVE] = seq[:, h, j].T
+    table[:, 2] = c[h, j - 1]
+    out = [(sample[h], table)]
+    nfev = 1
     if level < REFINE_LEVELS:
-        flags = _dip_flags(np.stack([seq_f, seq_d])).any(axis=0)  # (P, r + 1) sub-cells
-        flags &= np.arange(r + 1)[None, :] < (first - 1)[:, None]  # both ends stable
+        flags = _dip_flags(seq[1:]).any(axis=0)  # (P, r + 1) sub-cells
+        flags &= np.arange(r + 1) < (first - 1)[:, None]  # both ends stable
         kk, cc = np.nonzero(flags)
         if kk.size:
-            s2, v2, nf = _guard(system, sample[kk], xs[kk, cc], xs[kk, cc + 1],
-                                np.stack([seq_f[kk, cc], seq_f[kk, cc + 1]], axis=1),
-                                np.stack([seq_d[kk, cc], seq_d[kk, cc + 1]], axis=1),
-                                method, level + 1)
+            ends = seq[:, kk[:, None], cc[:, None] + _PAIR]  # (3, K, 2) the sub-cells' ends
+            s2, v2, nf = _guard(system, sample[kk], ends[0, :, 0], ends[0, :, 1], ends[1],
+                                ends[2], method, level + 1)
             nfev += nf
             out.append((s2, v2))
+    if len(out) == 1:
+        return out[0][0], out[0][1], nfev
     return np.concatenate([o[0] for o in out]), np.concatenate([o[1] for o in out]), nfev

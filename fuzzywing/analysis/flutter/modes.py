@@ -8,7 +8,8 @@ import numpy as np
 import scipy.linalg.lapack
 import scipy.optimize
 
-from fuzzywing.analysis.flutter.polynomial import HURWITZ_MAX_MODES, _charpoly
+from fuzzywing.analysis.flutter.hurwitz import charpoly
+from fuzzywing.analysis.flutter.polynomial import HURWITZ_MAX_MODES
 from fuzzywing.analysis.flutter.result import FLUTTER
 from fuzzywing.analysis.flutter.system import AeroelasticSystem
 
@@ -28,7 +29,7 @@ def _critical_root(system: AeroelasticSystem, a: np.ndarray, kind: np.ndarray) -
     out = np.full(b, np.nan, complex)
     todo = np.ones(b, bool)
     if 2 <= n <= HURWITZ_MAX_MODES and b > 8:
-        c = _charpoly(a)
+        c = charpoly(a, n)
         big = 2 * n
         odd = c[:, [big - (2 * j + 1) for j in range(n)]] * (-1.0) ** np.arange(n)
         even = c[:, [big - 2 * j for j in range(n + 1)]] * (-1.0) ** np.arange(n + 1)

@@ -32,7 +32,8 @@ def _ftol(flo: Any, fhi: Any, xtol: float) -> Any:
     return 1e-3 * xtol * np.maximum(abs(flo), abs(fhi))
 
 
-def _trial(pick: Callable[[Any, Any, Any], Any], lo: Any, hi: Any, flo: Any, fhi: Any) -> Any:
+def _trial(pick: Callable[[Any, Any, Any], Any], finite: Callable[[Any], Any], lo: Any, hi: Any,
+           flo: Any, fhi: Any) -> Any:
     """The next point: the secant root of the bracket, or its midpoint where that is not inside.
 
     A zero denominator is replaced by NaN, so that floats do not raise: the point is then not
@@ -41,7 +42,7 @@ def _trial(pick: Callable[[Any, Any, Any], Any], lo: Any, hi: Any, flo: Any, fhi
     """
     den = fhi - flo
     xa = hi - fhi * (hi - lo) / pick(den != 0, den, math.nan)
-    return pick(np.isfinite(xa) & (xa > lo) & (xa < hi), xa, 0.5 * (lo + hi))
+    return pick(finite(xa) & (xa > lo) & (xa < hi), xa, 0.5 * (lo + hi))
 
 
 def _illinois_update(pick: Callable[[Any, Any, Any], Any], lo: Any, hi: Any, flo: Any,
@@ -83,7 +84,7 @@ def _illinois(func: Callable[[np.ndarray, np.ndarray], np.ndarray], lo: np.ndarr
     for _ in range(maxiter):
         a = active
         with np.errstate(divide="ignore", invalid="ignore"):
-            xa = _trial(np.where, lo[a], hi[a], flo[a], fhi[a])
+            xa = _trial(np.where, np.isfinite, lo[a], hi[a], flo[a], fhi[a])
         step = abs(xa - x[a])
         x[a] = xa
         fx = func(xa, a)
@@ -106,7 +107,7 @@ def _illinois_one(func: Callable[[float], float], lo: float, hi: float, flo: flo
     x = 0.5 * (lo + hi)
     nfev = 0
     for _ in range(maxiter):
-        xa = _trial(_pick, lo, hi, flo, fhi)
+        xa = _trial(_pick, math.isfinite, lo, hi, flo, fhi)
         step = abs(xa - x)
         x = xa
         fx = func(xa)

@@ -9,8 +9,8 @@ from typing import Any
 
 import numpy as np
 
-from fuzzywing.analysis.flutter.guard import _dip_flags, _guard
-from fuzzywing.analysis.flutter.margins import ORLANDO_MAX_BATCH, _evaluate, _OneSystem
+from fuzzywing.analysis.flutter.guard import _PAIR, _dip_flags, _guard
+from fuzzywing.analysis.flutter.margins import _evaluate, _margin_one, _state_one
 from fuzzywing.analysis.flutter.modes import (
     _critical_root,
     _eigenvalues_one,
@@ -303,12 +303,11 @@ def _locate(system: AeroelasticSystem, bracket: np.ndarray, method: str, xtol: f
                               f_hi[todo], d_lo[todo], d_hi[todo], c, f, d)
     root = 0.5 * (lo + hi)  # brackets narrowed to xtol without a single-crossing sign change
     kind = np.full(b, FLUTTER)
-    refine = "orlando" if method == "hurwitz" and b <= ORLANDO_MAX_BATCH else method
     for k, sel, f0, f1 in ((FLUTTER, single_f, f_lo, f_hi), (DIVERGENCE, single_d, d_lo, d_hi)):
         idx = np.flatnonzero(sel)
         if idx.size == 0:
             continue
-        r, nf = _illinois(_margin_of(system.take(idx), k, refine), lo[idx], hi[idx], f0[idx],
+        r, nf = _illinois(_margin_of(system.take(idx), k, method), lo[idx], hi[idx], f0[idx],
                           f1[idx], xtol, maxiter)
         root[idx], kind[idx] = r, k
         nfev += nf
@@ -353,15 +352,12 @@ def _find_one(system: AeroelasticSystem, grid: np.ndarray, method: str, xtol: fl
     The scan, the hump guard and the evaluations are the batch's; the bookkeeping between
     them is on the sample's scalars, and the halving and the root finder take the batch's
     tests and updates on them (:func:`_single_crossing`, :func:`_halve`,
-    :func:`~fuzzywing.analysis.flutter.roots._illinois_one`). The Hurwitz margin of the root
-    finder comes from the eigenvalues
-    (:class:`~fuzzywing.analysis.flutter.margins._OneSystem`), whose last decomposition gives
-    the critical root.
+    :func:`~fuzzywing.analysis.flutter.roots._illinois_one`).
     """
     count, margins, stop, nfev = _scan(system, grid, method)
     g, k = grid.size, int(stop[0])
     if k == 0:  # unstable at the lowest Mach number
-        return _result_one(system, None, math.nan, 0, UNSTABLE_AT_START, nfev, mach_min,
+        return _result_one(system, math.nan, 0, UNSTABLE_AT_START, nfev, mach_min,
                            mach_max)
     f, d = margins[0, :, 0], margins[1, :, 0]
     brk = (grid[k - 1], grid[k], count[k, 0], f[k - 1], f[k], d[k - 1], d[k]) if k < g \
@@ -372,16 +368,16 @@ def _find_one(system: AeroelasticSystem, grid: np.ndarray, method: str, xtol: fl
     if k < g:  # and the cell of the first unstable grid point (as in find_flutter)
         cc = np.append(cc, k - 1)
     if cc.size:
-        _, rows, nf = _guard(system, np.zeros(cc.size, int), grid[cc], grid[cc + 1],
-                             np.stack([f[cc], f[cc + 1]], axis=1),
-                             np.stack([d[cc], d[cc + 1]], axis=1), method, 1)
+        ends = margins[:, cc[:, None] + _PAIR, 0]  # (2, P, 2): both margins at both ends
+        _, rows, nf = _guard(system, np.zeros(cc.size, int), grid[cc], grid[cc + 1], ends[0],
+                             ends[1], method, 1)
         nfev += nf
         if rows.shape[0]:  # the bracket of the earliest unstable point found
             row = rows[np.argmin(rows[:, 1])]
             if brk is None or row[1] < brk[1]:
                 brk = tuple(row)
     if brk is None:
-        return _result_one(system, None, math.nan, 0, STABLE_TO_LIMIT, nfev, mach_min,
+        return _result_one(system, math.nan, 0, STABLE_TO_LIMIT, nfev, mach_min,
                            mach_max)
     lo, hi, c_hi, f_lo, f_hi, d_lo, d_hi = brk
     for _ in range(200):  # halve on the count until one margin alone brackets the crossing
@@ -394,27 +390,17 @@ def _find_one(system: AeroelasticSystem, grid: np.ndarray, method: str, xtol: fl
         lo, hi, c_hi, f_lo, f_hi, d_lo, d_hi = _halve(_pick, c[0] > 0, mid, lo, hi, c_hi, f_lo,
                                                       f_hi, d_lo, d_hi, c[0], fm[0], dm[0])
     if not (single_f or single_d):  # narrowed to xtol without a single-crossing sign change
-        return _result_one(system, None, float(0.5 * (lo + hi)), FLUTTER, FOUND, nfev,
+        return _result_one(system, float(0.5 * (lo + hi)), FLUTTER, FOUND, nfev,
                            mach_min, mach_max)
     kind, f0, f1 = (FLUTTER, f_lo, f_hi) if single_f else (DIVERGENCE, d_lo, d_hi)
-    if method == "hurwitz":  # the Hurwitz margins from the eigenvalues (Orlando)
-        one = _OneSystem(system)
-        root, nf = _illinois_one(lambda m: one.margin(m, kind), float(lo), float(hi),
-                                 float(f0), float(f1), xtol, maxiter)
-        return _result_one(system, one, root, kind, FOUND, nfev + nf, mach_min, mach_max)
-    r, nf = _illinois(_margin_of(system, kind, method), np.array([lo], float),
-                      np.array([hi], float), np.array([f0], float), np.array([f1], float),
-                      xtol, maxiter)
-    return _result_one(system, None, float(r[0]), kind, FOUND, nfev + nf, mach_min, mach_max)
+    root, nf = _illinois_one(_margin_one(system, kind, method), float(lo), float(hi),
+                             float(f0), float(f1), xtol, maxiter)
+    return _result_one(system, root, kind, FOUND, nfev + nf, mach_min, mach_max)
 
 
-def _result_one(system: AeroelasticSystem, one: _OneSystem | None, mach: float, kind: int,
-                status: int, nfev: int, mach_min: float, mach_max: float) -> FlutterResult:
-    """The :class:`FlutterResult` of one system, as :func:`_finish` makes it for a batch.
-
-    The critical root and mode at ``mach`` from the last decomposition of ``one`` when that
-    was made there (the root finder's last point), else from a new one.
-    """
+def _result_one(system: AeroelasticSystem, mach: float, kind: int, status: int, nfev: int,
+                mach_min: float, mach_max: float) -> FlutterResult:
+    """The :class:`FlutterResult` of one system, as :func:`_finish` makes it for a batch."""
     n = system.n_modes
     found = status == FOUND
     if not found:
@@ -422,12 +408,8 @@ def _result_one(system: AeroelasticSystem, one: _OneSystem | None, mach: float, 
                              np.array([0]), np.full((1, 2), -1), np.full((1, n), np.nan),
                              np.array([status == UNSTABLE_AT_START]), nfev, mach_max,
                              np.array([status]), mach_min)
-    last = one.last if one is not None else None
-    if last is not None and last[0] == mach:
-        _, a, wr, wi = last
-    else:
-        a = (one or _OneSystem(system)).state(mach)
-        wr, wi = _eigenvalues_one(a)
+    a = _state_one(system, mach)
+    wr, wi = _eigenvalues_one(a)
     lc = _rightmost(wr, wi)  # in units of omega_1
     # a real critical root is divergence (the eigenvalue margin cannot tell them apart)
     if abs(lc.imag) <= 1e-6:

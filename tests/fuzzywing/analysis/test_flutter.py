@@ -273,20 +273,60 @@ def test_divergence_reported_when_first(beam_system):
                                         rel=1e-7)
 
 
-def test_routh_test_agrees_with_eigenvalues():
-    from fuzzywing.analysis.flutter.polynomial import _charpoly, _routh
+def _hurwitz_of(a, poly=None, mach=None):
+    """The compiled kernel's count and margins of the matrices ``a`` (B, N, N)."""
+    from fuzzywing.analysis.flutter.hurwitz import hurwitz_points
 
+    poly = a[None] if poly is None else poly
+    b = poly.shape[1]
+    return hurwitz_points(poly, np.arange(b), np.zeros(b) if mach is None else mach)
+
+
+def test_routh_test_agrees_with_eigenvalues():
     rng = np.random.default_rng(11)
     a = rng.normal(size=(2000, 8, 8)) - 2.5 * np.eye(8)
-    unstable = (np.linalg.eigvals(a).real >= 0).sum(axis=1)
+    lam = np.linalg.eigvals(a)
+    unstable = (lam.real >= 0).sum(axis=1)
     assert 0.2 < (unstable == 0).mean() < 0.8  # both outcomes are exercised
     assert len(set(unstable)) >= 4  # and several counts of unstable roots
-    c = _charpoly(a)
-    count, delta = _routh(c)
+    count, delta, p0 = _hurwitz_of(a)
     np.testing.assert_array_equal(count, unstable)
     # the Routh product is the last Hurwitz determinant, here by its definition (a determinant)
+    # of the characteristic polynomial made from the eigenvalues (numpy.poly)
+    c = np.array([np.poly(row).real for row in lam])
     ref = hurwitz_last(c)
     np.testing.assert_allclose(delta, ref, rtol=1e-8, atol=1e-10 * np.abs(ref).max())
+    # p(0) = det(-A) (the constant term of det(sI - A))
+    np.testing.assert_allclose(p0, np.linalg.det(-a), rtol=1e-9,
+                               atol=1e-12 * np.abs(p0).max())
+
+
+def test_hurwitz_kernel_closed_form_and_horner():
+    # p(s) = (s + 1)(s + 2)(s + 3) = s^3 + 6 s^2 + 11 s + 6 (companion matrix): Delta_2 = 60,
+    # p(0) = 6, no unstable root; its mirror (roots 1, 2, 3) has three
+    comp = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [-6.0, -11.0, -6.0]])
+    count, delta, p0 = _hurwitz_of(np.stack([comp, -comp]))
+    assert count.tolist() == [0, 3]
+    assert delta[0] == pytest.approx(60.0, rel=1e-14) and p0[0] == pytest.approx(6.0, rel=1e-14)
+    # a pair on the imaginary axis (s^2 + 4): Delta_1 = 0 (the singular case of Routh's array,
+    # flagged -1 for the caller's eigenvalue count)
+    count, delta, _ = _hurwitz_of(np.array([[[0.0, 1.0], [-4.0, 0.0]]]))
+    assert count[0] == -1 and delta[0] == 0.0
+    # A(M) = A0 + M A1 + M^2 A2 at the points (sample, M): the kernel's Horner evaluation
+    # against the matrices made here, for two samples at three Mach numbers
+    rng = np.random.default_rng(4)
+    poly = rng.normal(size=(3, 2, 6, 6)) * np.array([1.0, 0.3, 0.05])[:, None, None, None]
+    poly[0] -= 2.0 * np.eye(6)
+    samples, mach = np.array([0, 1, 1, 0]), np.array([0.5, 1.5, 3.0, 2.0])
+    direct = poly[0][samples] + mach[:, None, None] * poly[1][samples] \
+        + mach[:, None, None] ** 2 * poly[2][samples]
+    from fuzzywing.analysis.flutter.hurwitz import hurwitz_points
+
+    got = hurwitz_points(poly, samples, mach)
+    want = _hurwitz_of(direct)
+    np.testing.assert_array_equal(got[0], want[0])
+    np.testing.assert_allclose(got[1], want[1], rtol=1e-10)
+    np.testing.assert_allclose(got[2], want[2], rtol=1e-10)
 
 
 def test_batched_search_equals_single(beam_system):
@@ -441,7 +481,7 @@ def test_beam_flutter_agrees_with_analytic_mode_galerkin_model():
 
 
 def test_orlando_margins_equal_the_hurwitz_determinant():
-    from fuzzywing.analysis.flutter.polynomial import _charpoly, _orlando_margins
+    from fuzzywing.analysis.flutter.polynomial import _orlando_margins
 
     # closed form: roots -1, -2, -3 give p = s^3 + 6 s^2 + 11 s + 6, whose Hurwitz matrix
     # [[6, 6], [1, 11]] has Delta_2 = 6 * 11 - 6 = 60, and p(0) = 6
@@ -453,10 +493,13 @@ def test_orlando_margins_equal_the_hurwitz_determinant():
         stable = np.linalg.eigvals(a).real.max(axis=1) < 0
         assert 0.1 < stable.mean() < 0.9  # stable and unstable matrices
         delta, p0 = _orlando_margins(np.linalg.eigvals(a))
-        c = _charpoly(a)
-        ref = hurwitz_last(c)
+        # the reference: Hurwitz's determinant of the characteristic polynomial made by the
+        # compiled kernel's Faddeev-LeVerrier, and p(0) = det(-A)
+        _, ref, c0 = _hurwitz_of(a)
         np.testing.assert_allclose(delta, ref, rtol=1e-9, atol=1e-12 * np.abs(ref).max())
-        np.testing.assert_allclose(p0, c[:, -1], rtol=1e-9, atol=1e-12 * np.abs(c[:, -1]).max())
+        np.testing.assert_allclose(p0, c0, rtol=1e-9, atol=1e-12 * np.abs(c0).max())
+        np.testing.assert_allclose(p0, np.linalg.det(-a), rtol=1e-9,
+                                   atol=1e-12 * np.abs(p0).max())
         # a stable matrix has Delta_{N-1} > 0 and p(0) > 0 (Hurwitz)
         assert np.all(delta[stable] > 0) and np.all(p0[stable] > 0)
 
@@ -475,14 +518,12 @@ def _flutter_cases(beam_system):
 
 
 def test_single_system_path_equals_batched_paths(beam_system):
-    # batches of up to ORLANDO_MAX_BATCH count and bracket from the eigenvalues, larger ones
-    # from the characteristic polynomial (Routh's array and the Hurwitz determinant)
-    from fuzzywing.analysis.flutter.margins import ORLANDO_MAX_BATCH
-
+    # every evaluation goes through one kernel per point, so a system alone and in a batch of
+    # copies takes the same steps on the same values
     for system, kw in _flutter_cases(beam_system):
         one = find_flutter(system, **kw)
         assert one.mach.shape == (1,) and one.modes.shape == (1, 2)
-        for size, rtol in ((ORLANDO_MAX_BATCH, 1e-13), (12, 1e-8)):
+        for size, rtol in ((3, 1e-13), (12, 1e-13)):
             many = find_flutter(system.take(np.zeros(size, int)), **kw)
             for name in ("found", "kind", "modes", "unstable_at_start"):
                 np.testing.assert_array_equal(getattr(many, name),

@@ -12,8 +12,6 @@ crossing (the status changes there), and on built systems whose crossings the gr
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pytest
 
@@ -21,6 +19,7 @@ import fuzzywing as fw
 from fuzzywing.aero.piston import PistonMatrices
 from fuzzywing.analysis.flutter import (
     DEFAULT_MACH_STEP,
+    FLUTTER,
     FOUND,
     STABLE_TO_LIMIT,
     UNSTABLE_AT_START,
@@ -93,8 +92,7 @@ def test_a_design_alone_gives_its_responses_in_a_batch(name):
 def test_the_search_alone_equals_the_batch_where_the_status_changes():
     # search ranges that end just before or just after a design's crossing: the outcome changes
     # there (found, unstable at the start, stable to the limit), and the one-system path must
-    # change with the batch path; batches of three take the eigenvalue margins (the same
-    # formula as the one-system root finder), larger ones the characteristic polynomial's
+    # change with the batch path, of three copies and among other systems
     problem = fw.load_problem("example1")
     ctx = analysis_context(problem, np.vstack(_designs(problem, np.random.default_rng(3), 3)))
     systems = flutter_system(ctx)
@@ -112,7 +110,7 @@ def test_the_search_alone_equals_the_batch_where_the_status_changes():
                 _assert_same_result(one, find_flutter(one_system.take(np.zeros(3, int)), **opts),
                                     1, 1e-12)
                 big = find_flutter(systems.take(np.array([0, 1, 2, 3, i, 0])), **opts)
-                _assert_same_result(one, big, 4, 1e-8)
+                _assert_same_result(one, big, 4, 1e-12)
                 if one.status[0] == FOUND:
                     assert one.mach[0] == pytest.approx(m, rel=1e-8)
     assert statuses == {FOUND, STABLE_TO_LIMIT, UNSTABLE_AT_START}
@@ -170,16 +168,18 @@ def test_the_scalar_root_finder_takes_the_batched_steps():
 
 
 @pytest.mark.parametrize("name", ["example1", "example2"])
-def test_the_critical_root_from_the_last_decomposition_is_a_new_ones(name):
-    # the frequency and mode of a crossing located by the root finder reuse its last
-    # eigen-decomposition: the same numbers as a new decomposition at the located Mach number
-    from fuzzywing.analysis.flutter.search import _result_one
-
+def test_the_critical_root_is_that_of_the_state_matrix_at_the_crossing(name):
+    # the frequency of a crossing located by the one-system path against the eigenvalues of
+    # the unscaled state matrix [[0, I], [-K, -D]] built from the stiffness and damping at the
+    # located Mach number (another construction of the matrix): the rightmost pair is on the
+    # imaginary axis there, and its imaginary part is the flutter frequency [rad/s]
     system = flutter_system(analysis_context(fw.load_problem(name)))
     res = find_flutter(system)
-    assert res.status[0] == FOUND
-    new = _result_one(system, None, float(res.mach[0]), int(res.kind[0]), FOUND, res.nfev,
-                      res.mach_start, res.mach_limit)
-    for field in dataclasses.fields(res):
-        np.testing.assert_array_equal(getattr(new, field.name), getattr(res, field.name),
-                                      field.name)
+    assert res.status[0] == FOUND and res.kind[0] == FLUTTER
+    lam = np.linalg.eigvals(system.state_matrix(res.mach))[0]
+    top = lam[np.argmax(lam.real)]
+    assert abs(top.real) < 1e-6 * abs(top)
+    assert res.frequency[0] == pytest.approx(abs(top.imag), rel=1e-9)
+    # and the same mode pair as the batch path of three copies
+    many = find_flutter(system.take(np.zeros(3, int)))
+    _assert_same_result(res, many, 2, 1e-12)
