@@ -327,6 +327,17 @@ def test_hurwitz_kernel_closed_form_and_horner():
     np.testing.assert_array_equal(got[0], want[0])
     np.testing.assert_allclose(got[1], want[1], rtol=1e-10)
     np.testing.assert_allclose(got[2], want[2], rtol=1e-10)
+    # a first-order form [[0, I], [X, Y]] (a state matrix of three modes): the kernel's copy
+    # of rows for the upper half gives the numbers of the full products, to the bit
+    poly[:, :, :3, :] = 0.0
+    poly[0, :, :3, 3:] = np.eye(3)
+    full = hurwitz_points(poly, samples, mach)
+    half = hurwitz_points(poly, samples, mach, 3)
+    for a, b in zip(full, half, strict=True):
+        np.testing.assert_array_equal(a, b)
+    eig = np.linalg.eigvals(poly[0][samples] + mach[:, None, None] * poly[1][samples]
+                            + mach[:, None, None] ** 2 * poly[2][samples])
+    np.testing.assert_array_equal(half[0], (eig.real >= 0).sum(axis=1))
 
 
 def test_batched_search_equals_single(beam_system):
