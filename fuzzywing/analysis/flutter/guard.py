@@ -132,6 +132,76 @@ def _dip_flags(values: np.ndarray) -> np.ndarray:
     return out
 
 
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _refine_level(xlo: np.ndarray, xhi: np.ndarray, f_ends: np.ndarray, d_ends: np.ndarray,
+                  pts: np.ndarray, c: np.ndarray, f: np.ndarray, d: np.ndarray,
+                  first_w: np.ndarray, inner_w: np.ndarray, last_w: np.ndarray,
+                  fraction: float, dip: bool
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """One level of :func:`_guard` on the values at the cells' interior points.
+
+    ``xlo``, ``xhi`` (P,) the cells, ``f_ends``, ``d_ends`` (P, 2) the margins at their ends,
+    ``pts`` (P, r) the interior points and ``c``, ``f``, ``d`` (P r,) the count and margins
+    there. Returns the cells with an unstable interior point (H,), their brackets (H, 7) of
+    :data:`_BRACKET` values (the sub-cell below the first unstable point), and, with ``dip``,
+    the cells (K,) and ends (3, K, 2) (Mach number, flutter and divergence margin) of the
+    stable sub-cells (both ends below the first unstable point) that the cubic test flags.
+    """
+    p, r = pts.shape
+    n = r + 2
+    # each cell's points from end to end: Mach number (P, n), then the flutter margins of
+    # every cell and the divergence margins of every cell (2P, n)
+    xs = np.empty((p, n))
+    vals = np.empty((2 * p, n))
+    first = np.empty(p, np.int64)  # the first unstable point, n (past the end) where none is
+    hits = 0
+    for i in range(p):
+        xs[i, 0], xs[i, n - 1] = xlo[i], xhi[i]
+        vals[i, 0], vals[i, n - 1] = f_ends[i, 0], f_ends[i, 1]
+        vals[p + i, 0], vals[p + i, n - 1] = d_ends[i, 0], d_ends[i, 1]
+        first[i] = n
+        for q in range(r):
+            xs[i, q + 1] = pts[i, q]
+            vals[i, q + 1] = f[i * r + q]
+            vals[p + i, q + 1] = d[i * r + q]
+            if first[i] == n and c[i * r + q] > 0:
+                first[i] = q + 1
+        if first[i] < n:
+            hits += 1
+    cells = np.empty(hits, np.int64)
+    table = np.empty((hits, 7))
+    k = 0
+    for i in range(p):
+        j = first[i]
+        if j < n:
+            cells[k] = i
+            table[k, 0], table[k, 1], table[k, 2] = xs[i, j - 1], xs[i, j], c[i * r + j - 1]
+            table[k, 3], table[k, 4] = vals[i, j - 1], vals[i, j]
+            table[k, 5], table[k, 6] = vals[p + i, j - 1], vals[p + i, j]
+            k += 1
+    if not dip:
+        return cells, table, np.empty(0, np.int64), np.empty((3, 0, 2))
+    flags = np.zeros((2 * p, n - 1), np.bool_)
+    _dip_rows(vals, first_w, inner_w, last_w, fraction, flags)
+    flagged = 0
+    for i in range(p):
+        for q in range(min(n - 1, first[i] - 1)):  # both ends stable
+            if flags[i, q] or flags[p + i, q]:
+                flagged += 1
+    sub = np.empty(flagged, np.int64)
+    ends = np.empty((3, flagged, 2))
+    k = 0
+    for i in range(p):
+        for q in range(min(n - 1, first[i] - 1)):
+            if flags[i, q] or flags[p + i, q]:
+                sub[k] = i
+                ends[0, k, 0], ends[0, k, 1] = xs[i, q], xs[i, q + 1]
+                ends[1, k, 0], ends[1, k, 1] = vals[i, q], vals[i, q + 1]
+                ends[2, k, 0], ends[2, k, 1] = vals[p + i, q], vals[p + i, q + 1]
+                k += 1
+    return cells, table, sub, ends
+
+
 def _guard(system: AeroelasticSystem, sample: np.ndarray, xlo: np.ndarray, xhi: np.ndarray,
            f_ends: np.ndarray, d_ends: np.ndarray, method: str, level: int
            ) -> tuple[np.ndarray, np.ndarray, int]:
@@ -144,40 +214,18 @@ def _guard(system: AeroelasticSystem, sample: np.ndarray, xlo: np.ndarray, xhi: 
     samples and a table (K, 7) of :data:`_BRACKET` values, and the batched evaluations made.
     """
     r = REFINE_POINTS
-    p = sample.size
     pts = xlo[:, None] + (xhi - xlo)[:, None] * _fractions(r)  # (P, r)
     c, f, d = _evaluate_points(system, np.repeat(sample, r), pts.ravel(), method)
-    c = c.reshape(p, r)
-    # each cell's points from end to end (P, r + 2): Mach number, flutter and divergence margin
-    seq = np.empty((3, p, r + 2))
-    seq[:, :, 0] = xlo, f_ends[:, 0], d_ends[:, 0]
-    seq[:, :, -1] = xhi, f_ends[:, 1], d_ends[:, 1]
-    seq[0, :, 1:-1] = pts
-    seq[1, :, 1:-1] = f.reshape(p, r)
-    seq[2, :, 1:-1] = d.reshape(p, r)
-    unstable = c > 0
-    hit = unstable.any(axis=1)
-    # index in the sequence of the first unstable point (r + 2, past the end, where none is)
-    first = np.where(hit, unstable.argmax(axis=1) + 1, r + 2)
-    h = np.flatnonzero(hit)
-    j = first[h]
-    # the brackets, rows of _BRACKET: both ends' Mach numbers and margins, the upper's count
-    table = np.empty((h.size, 7))
-    table[:, _BELOW] = seq[:, h, j - 1].T
-    table[:, _ABOVE] = seq[:, h, j].T
-    table[:, 2] = c[h, j - 1]
-    out = [(sample[h], table)]
+    first_w, inner_w, last_w = _cubic_maps(7)  # the cubic looked at on seven interior points
+    cells, table, sub, ends = _refine_level(
+        np.ascontiguousarray(xlo, float), np.ascontiguousarray(xhi, float),
+        np.ascontiguousarray(f_ends, float), np.ascontiguousarray(d_ends, float), pts,
+        np.ascontiguousarray(c, np.int64), np.ascontiguousarray(f, float),
+        np.ascontiguousarray(d, float), first_w, inner_w, last_w, DIP_FRACTION,
+        level < REFINE_LEVELS)
     nfev = 1
-    if level < REFINE_LEVELS:
-        flags = _dip_flags(seq[1:]).any(axis=0)  # (P, r + 1) sub-cells
-        flags &= np.arange(r + 1) < (first - 1)[:, None]  # both ends stable
-        kk, cc = np.nonzero(flags)
-        if kk.size:
-            ends = seq[:, kk[:, None], cc[:, None] + _PAIR]  # (3, K, 2) the sub-cells' ends
-            s2, v2, nf = _guard(system, sample[kk], ends[0, :, 0], ends[0, :, 1], ends[1],
-                                ends[2], method, level + 1)
-            nfev += nf
-            out.append((s2, v2))
-    if len(out) == 1:
-        return out[0][0], out[0][1], nfev
-    return np.concatenate([o[0] for o in out]), np.concatenate([o[1] for o in out]), nfev
+    if sub.size == 0:
+        return sample[cells], table, nfev
+    s2, v2, nf = _guard(system, sample[sub], ends[0, :, 0], ends[0, :, 1], ends[1], ends[2],
+                        method, level + 1)
+    return (np.concatenate([sample[cells], s2]), np.concatenate([table, v2]), nfev + nf)

@@ -234,39 +234,9 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
                           quantity="flutter_method")
     if b == 1:
         return _find_one(system, grid, method, xtol, maxiter, mach_min, mach_max)
-    g = grid.size
     count, margins, stop, nfev = _scan(system, grid, method)
-    flut, div = margins
-    unstable0 = count[0] > 0
-    has = (stop < g) & ~unstable0
-    # the bracket of each sample, a row of _BRACKET values
-    k1 = np.minimum(stop, g - 1)
-    k0 = np.maximum(k1 - 1, 0)
-    cols = np.arange(b)
-    brk = np.stack([grid[k0], grid[k1], count[k1, cols], flut[k0, cols], flut[k1, cols],
-                    div[k0, cols], div[k1, cols]], axis=1)
-    # the hump guard on each sample's stable stretch (the grid up to the last stop)
-    reach = int(min(g, stop.max() + 2))
-    flags = np.zeros((b, g - 1), bool)
-    flags[:, :reach - 1] = _dip_flags(margins[:, :reach].transpose(0, 2, 1)).any(axis=0)
-    flags &= np.arange(g - 1)[None, :] < (stop - 1)[:, None]
-    flags[unstable0] = False
-    # the cell of the first unstable grid point is refined too: a hump before the crossing
-    # there leaves its lower end and perhaps its midpoint stable, and halving on the count
-    # would step over it
-    first_cell = np.flatnonzero(has)
-    flags[first_cell, stop[first_cell] - 1] = True
-    kk, cc = np.nonzero(flags)
-    if kk.size:
-        s, found_brk, nf = _guard(system, kk, grid[cc], grid[cc + 1],
-                                  np.stack([flut[cc, kk], flut[cc + 1, kk]], axis=1),
-                                  np.stack([div[cc, kk], div[cc + 1, kk]], axis=1), method, 1)
-        nfev += nf
-        for i in np.unique(s):  # the bracket of each sample's earliest unstable point
-            rows = found_brk[s == i]
-            row = rows[np.argmin(rows[:, 1])]
-            if not has[i] or row[1] < brk[i, 1]:
-                brk[i], has[i] = row, True
+    brk, has, unstable0, nf = _brackets(system, grid, count, margins, stop, method)
+    nfev += nf
     mach = np.full(b, np.nan)
     kind = np.zeros(b, int)
     idx = np.flatnonzero(has)
@@ -277,6 +247,61 @@ def find_flutter(system: AeroelasticSystem, *, mach_min: float = 1.0, mach_max: 
         nfev += nf
     status = np.where(unstable0, UNSTABLE_AT_START, np.where(has, FOUND, STABLE_TO_LIMIT))
     return _finish(system, mach, kind, has, status, unstable0, nfev, mach_min, mach_max)
+
+
+def _brackets(system: AeroelasticSystem, grid: np.ndarray, count: np.ndarray,
+              margins: np.ndarray, stop: np.ndarray, method: str
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """The bracket of each sample's first loss of stability, from the scan and the hump guard.
+
+    The cell of the first unstable grid point, unless a refined cell holds an earlier unstable
+    point: the hump guard refines each sample's stable cells that the cubic test flags and
+    the cell of its first unstable grid point (a hump before the crossing there leaves the
+    cell's lower end and perhaps its midpoint stable, and halving on the count would step
+    over it). Arguments as :func:`_scan` returns them.
+
+    Returns
+    -------
+    bracket : numpy.ndarray, shape (B, 7)
+        Rows of :data:`~fuzzywing.analysis.flutter.guard._BRACKET` values (meaningful where
+        ``has``).
+    has : numpy.ndarray of bool, shape (B,)
+        Samples with a bracket.
+    unstable0 : numpy.ndarray of bool, shape (B,)
+        Samples unstable at the first grid point.
+    nfev : int
+        Batched evaluations of the guard.
+
+    """
+    b, g = system.batch, grid.size
+    flut, div = margins
+    unstable0 = count[0] > 0
+    has = (stop < g) & ~unstable0
+    k1 = np.minimum(stop, g - 1)
+    k0 = np.maximum(k1 - 1, 0)
+    cols = np.arange(b)
+    brk = np.stack([grid[k0], grid[k1], count[k1, cols], flut[k0, cols], flut[k1, cols],
+                    div[k0, cols], div[k1, cols]], axis=1)
+    # the stable stretch of each sample (the grid up to the last stop): cells with both ends
+    # stable that the cubic test flags
+    reach = int(min(g, stop.max() + 2))
+    flags = np.zeros((b, g - 1), bool)
+    flags[:, :reach - 1] = _dip_flags(margins[:, :reach].transpose(0, 2, 1)).any(axis=0)
+    flags &= np.arange(g - 1)[None, :] < (stop - 1)[:, None]
+    flags[unstable0] = False
+    first_cell = np.flatnonzero(has)  # and the cell of the first unstable grid point
+    flags[first_cell, stop[first_cell] - 1] = True
+    kk, cc = np.nonzero(flags)
+    if kk.size == 0:
+        return brk, has, unstable0, 0
+    ends = margins[:, cc[:, None] + _PAIR, kk[:, None]]  # (2, K, 2): both margins, both ends
+    s, found, nfev = _guard(system, kk, grid[cc], grid[cc + 1], ends[0], ends[1], method, 1)
+    for i in np.unique(s):  # the bracket of each sample's earliest unstable point
+        rows = found[s == i]
+        row = rows[np.argmin(rows[:, 1])]
+        if not has[i] or row[1] < brk[i, 1]:
+            brk[i], has[i] = row, True
+    return brk, has, unstable0, nfev
 
 
 def _locate(system: AeroelasticSystem, bracket: np.ndarray, method: str, xtol: float,
@@ -349,37 +374,19 @@ def _find_one(system: AeroelasticSystem, grid: np.ndarray, method: str, xtol: fl
               maxiter: int, mach_min: float, mach_max: float) -> FlutterResult:
     """:func:`find_flutter` of a batch of one system: the same stages on its scalars.
 
-    The scan, the hump guard and the evaluations are the batch's; the bookkeeping between
-    them is on the sample's scalars, and the halving and the root finder take the batch's
-    tests and updates on them (:func:`_single_crossing`, :func:`_halve`,
+    The scan, the brackets with the hump guard (:func:`_brackets`) and the evaluations are
+    the batch's; the halving and the root finder take the batch's tests and updates on the
+    sample's floats (:func:`_single_crossing`, :func:`_halve`,
     :func:`~fuzzywing.analysis.flutter.roots._illinois_one`).
     """
     count, margins, stop, nfev = _scan(system, grid, method)
-    g, k = grid.size, int(stop[0])
-    if k == 0:  # unstable at the lowest Mach number
-        return _result_one(system, math.nan, 0, UNSTABLE_AT_START, nfev, mach_min,
-                           mach_max)
-    f, d = margins[0, :, 0], margins[1, :, 0]
-    brk = (grid[k - 1], grid[k], count[k, 0], f[k - 1], f[k], d[k - 1], d[k]) if k < g \
-        else None
-    # the hump guard on the stable stretch: cells whose both ends are stable
-    reach = min(g, k + 2)
-    cc = np.logical_or.reduce(_dip_flags(margins[:, :reach, 0]), axis=0)[:k - 1].nonzero()[0]
-    if k < g:  # and the cell of the first unstable grid point (as in find_flutter)
-        cc = np.append(cc, k - 1)
-    if cc.size:
-        ends = margins[:, cc[:, None] + _PAIR, 0]  # (2, P, 2): both margins at both ends
-        _, rows, nf = _guard(system, np.zeros(cc.size, int), grid[cc], grid[cc + 1], ends[0],
-                             ends[1], method, 1)
-        nfev += nf
-        if rows.shape[0]:  # the bracket of the earliest unstable point found
-            row = rows[np.argmin(rows[:, 1])]
-            if brk is None or row[1] < brk[1]:
-                brk = tuple(row)
-    if brk is None:
-        return _result_one(system, math.nan, 0, STABLE_TO_LIMIT, nfev, mach_min,
-                           mach_max)
-    lo, hi, c_hi, f_lo, f_hi, d_lo, d_hi = brk
+    brk, has, unstable0, nf = _brackets(system, grid, count, margins, stop, method)
+    nfev += nf
+    if unstable0[0]:  # unstable at the lowest Mach number
+        return _result_one(system, math.nan, 0, UNSTABLE_AT_START, nfev, mach_min, mach_max)
+    if not has[0]:
+        return _result_one(system, math.nan, 0, STABLE_TO_LIMIT, nfev, mach_min, mach_max)
+    lo, hi, c_hi, f_lo, f_hi, d_lo, d_hi = brk[0].tolist()
     for _ in range(200):  # halve on the count until one margin alone brackets the crossing
         single_f, single_d = _single_crossing(c_hi, f_hi, d_hi)
         if single_f or single_d or not hi - lo > xtol * hi:
