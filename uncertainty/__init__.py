@@ -23,7 +23,7 @@ from .exceptions import (
     UncertaintyError,
     UnknownNameError,
 )
-from .executors import process_pool, run_tasks
+from .executors import SubmittedTasks, process_pool, run_tasks, submit_tasks
 from .fuzzy import FuzzyNumber, PiecewiseLinearFuzzy, TrapezoidalFuzzy, TriangularFuzzy
 from .interval import Interval, as_interval
 from .model import Evaluator
@@ -80,6 +80,7 @@ __all__ = [
     "PiecewiseLinearFuzzy",
     "ProbabilityEstimate",
     "PropagationError",
+    "SubmittedTasks",
     "TrapezoidalFuzzy",
     "TriangularFuzzy",
     "UncertaintyError",
@@ -95,5 +96,6 @@ __all__ = [
     "propagate_interval",
     "register_method",
     "run_tasks",
+    "submit_tasks",
     "wilson_interval",
 ]

@@ -23,6 +23,7 @@ __all__ = [
     "GROUPS_PER_WORKER",
     "REUSE_MEMORY_ENV",
     "SINGLE_THREAD_ENV",
+    "SubmittedTasks",
     "TASKS_PER_BATCH",
     "WORKER_ENV",
     "chunk_slices",
@@ -30,6 +31,7 @@ __all__ = [
     "process_pool",
     "resolve_executor",
     "run_tasks",
+    "submit_tasks",
     "worker_count",
 ]
 
@@ -108,6 +110,64 @@ def worker_count(executor: Any) -> int | None:
     return n if isinstance(n, int) and n > 0 else None
 
 
+class SubmittedTasks:
+    """Tasks sent to an executor by :func:`submit_tasks`, not yet awaited.
+
+    :meth:`result` waits for them and returns their results in task order; :meth:`cancel`
+    withdraws those not started.
+    """
+
+    def __init__(self, futures: list[concurrent.futures.Future[Any]], sizes: list[int]) -> None:
+        self._futures = futures
+        self._sizes = sizes
+
+    def result(self, progress: Any = None) -> list[Any]:
+        """The results in task order (each submission's as it completes, in turn).
+
+        ``progress`` is a tqdm bar (or anything with ``update(n)``) advanced per task.
+        """
+        out: list[Any] = []
+        for future, size in zip(self._futures, self._sizes, strict=True):
+            out.extend(future.result())
+            if progress is not None:
+                progress.update(size)
+        return out
+
+    def cancel(self) -> None:
+        """Cancel the submissions that have not started (a started one runs to its end)."""
+        for future in self._futures:
+            future.cancel()
+
+
+def submit_tasks(fn: Callable[..., Any], tasks: Sequence[tuple[Any, ...]], executor: Any, *,
+                 shared: tuple[Any, ...] = ()) -> SubmittedTasks:
+    """Send ``fn(*shared, *task)`` for every task to ``executor`` and return without waiting.
+
+    The submissions of :func:`run_tasks` (the same grouping, the same results); the caller
+    may send more work before it waits for these (:meth:`SubmittedTasks.result`).
+
+    Raises
+    ------
+    InputError
+        If there is no executor (``None``): serial work runs at its turn, by
+        :func:`run_tasks`.
+
+    """
+    ex = resolve_executor(executor)
+    if ex is None:
+        raise InputError("submit_tasks needs an executor; run_tasks runs tasks serially")
+    workers = worker_count(ex)
+    n_groups = len(tasks) if workers is None else min(len(tasks), GROUPS_PER_WORKER * workers)
+    size = -(-len(tasks) // max(n_groups, 1))
+    groups = [list(tasks[i : i + size]) for i in range(0, len(tasks), size)]
+    handle: Any = _Shared(shared)
+    client: Any = getattr(ex, "_client", None)
+    if shared and len(groups) > 1 and callable(getattr(client, "scatter", None)):
+        handle = client.scatter(handle, broadcast=True, hash=False)
+    futures = [ex.submit(_run_group, fn, handle, g) for g in groups]
+    return SubmittedTasks(futures, [len(g) for g in groups])
+
+
 def run_tasks(
     fn: Callable[..., Any],
     tasks: Sequence[tuple[Any, ...]],
@@ -157,20 +217,7 @@ def run_tasks(
                 out.append(fn(*shared, *t))
                 bar.update(1)
             return out
-        workers = worker_count(ex)
-        n_groups = len(tasks) if workers is None else min(len(tasks), GROUPS_PER_WORKER * workers)
-        size = -(-len(tasks) // max(n_groups, 1))
-        groups = [list(tasks[i : i + size]) for i in range(0, len(tasks), size)]
-        handle: Any = _Shared(shared)
-        client: Any = getattr(ex, "_client", None)
-        if shared and len(groups) > 1 and callable(getattr(client, "scatter", None)):
-            handle = client.scatter(handle, broadcast=True, hash=False)
-        futures = [ex.submit(_run_group, fn, handle, g) for g in groups]
-        results: list[Any] = []
-        for f, g in zip(futures, groups, strict=True):
-            results.extend(f.result())
-            bar.update(len(g))
-        return results
+        return submit_tasks(fn, tasks, ex, shared=shared).result(bar)
 
 
 #: Thread counts of the numeric libraries in a worker process of :func:`process_pool`.

@@ -29,7 +29,7 @@ import itertools
 import pickle
 from collections import OrderedDict, deque
 from collections.abc import Iterable, Iterator, Mapping
-from concurrent.futures import Executor, Future
+from concurrent.futures import Executor
 from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import lru_cache
@@ -42,7 +42,7 @@ from fuzzywing.kernel import analyze
 from fuzzywing.problem import Problem
 from fuzzywing.study import record
 from fuzzywing.study.model import output_units, response_outputs
-from uncertainty import process_pool
+from uncertainty import SubmittedTasks, process_pool, submit_tasks
 
 __all__ = ["AHEAD", "MIN_PIECE", "CallMemo", "Workers", "kernel_batches", "kernel_outputs",
            "problem_blob", "problem_from_blob", "study_workers", "worker_pool"]
@@ -222,7 +222,7 @@ class _Call:
 
     x: np.ndarray
     params: dict[str, Any]
-    futures: list[Future[Any]] | None
+    futures: SubmittedTasks | None
     key: tuple[Any, ...] | None = None
     known: dict[str, np.ndarray] | None = None
 
@@ -254,12 +254,12 @@ def _start(problem: Problem, x: Any, params: Mapping[str, Any] | None,
     assert workers is not None
     blob = problem_blob(problem) if blob is None else blob
     bounds = np.linspace(0, b, pieces + 1).round().astype(int)
-    futures = []
+    tasks = []
     for lo, hi in zip(bounds[:-1], bounds[1:], strict=True):
         part = {k: (np.asarray(v)[lo:hi] if np.ndim(v) == 1 and np.shape(v)[0] == b else v)
                 for k, v in params.items()}
-        futures.append(workers.executor.submit(_piece_task, blob, x[lo:hi], part, options))
-    return _Call(x, params, futures, key)
+        tasks.append((blob, x[lo:hi], part, options))
+    return _Call(x, params, submit_tasks(_piece_task, tasks, workers.executor), key)
 
 
 def _finish(problem: Problem, call: _Call, options: Mapping[str, Any] | None,
@@ -270,7 +270,7 @@ def _finish(problem: Problem, call: _Call, options: Mapping[str, Any] | None,
     if call.futures is None:
         out, units = _outputs_task(problem, call.x, call.params, options)
     else:
-        results = [f.result() for f in call.futures]
+        results = call.futures.result()
         out = {k: np.concatenate([r[0][k] for r in results]) for k in results[0][0]}
         units = results[0][1]
     # the one place where the study layer calls the kernel: every call reaches the record
@@ -349,5 +349,5 @@ def kernel_batches(problem: Problem, batches: Iterable[tuple[np.ndarray, Mapping
     finally:
         # a consumer that stops early (an error, a closed generator) leaves no work queued
         for call in sent:
-            for f in call.futures or ():
-                f.cancel()
+            if call.futures is not None:
+                call.futures.cancel()

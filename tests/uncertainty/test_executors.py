@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+from concurrent.futures import CancelledError, ProcessPoolExecutor, ThreadPoolExecutor
 
 import numpy as np
 import pytest
@@ -130,3 +130,36 @@ def test_process_pool_workers_start_warmed_up_with_their_environment():
         assert {k: env.get(k) for k in WORKER_ENV} == WORKER_ENV
         assert env["UNCERTAINTY_TEST_WARMED"] != str(os.getpid())  # each worker ran it
     assert "UNCERTAINTY_TEST_WARMED" not in os.environ
+
+
+def _slow_square(delay, k):
+    """k^2 after ``delay`` seconds (module level: picklable)."""
+    import time
+
+    time.sleep(delay)
+    return k * k
+
+
+def test_submitted_tasks_return_in_task_order_and_can_be_withdrawn():
+    import threading
+
+    from uncertainty import submit_tasks
+
+    # one worker thread: the submissions queue behind the first, so the caller can send more
+    # work (and withdraw it) before it waits; the results come in task order, whichever
+    # finished first, and are those of run_tasks (the same groups)
+    with ThreadPoolExecutor(max_workers=1) as ex:
+        gate = threading.Event()
+        first = ex.submit(gate.wait)  # holds the only worker until released
+        sent = submit_tasks(_slow_square, [(k,) for k in range(6)], ex, shared=(0.0,))
+        later = submit_tasks(_slow_square, [(k,) for k in range(3)], ex, shared=(0.0,))
+        later.cancel()  # not started: withdrawn
+        gate.set()
+        first.result()
+        assert sent.result() == [k * k for k in range(6)]
+        assert sent.result() == run_tasks(_slow_square, [(k,) for k in range(6)], ex,
+                                          shared=(0.0,))
+        with pytest.raises(CancelledError):
+            later.result()
+    with pytest.raises(InputError, match="needs an executor"):
+        submit_tasks(_slow_square, [(1,)], None)

@@ -169,10 +169,11 @@ class _LazyExecutor(Executor):
         self.log = []
 
     def submit(self, fn, /, *args, **kwargs):
-        self.log.append(("submit", args[1].shape[0]))
+        # uncertainty.submit_tasks sends groups of tasks (blob, x, params, options)
+        self.log.append(("submit", sum(task[1].shape[0] for task in args[2])))
 
         def run(*a):
-            self.log.append(("run", a[1].shape[0]))
+            self.log.append(("run", sum(task[1].shape[0] for task in a[2])))
             return fn(*a)
 
         return _LazyFuture(run, args)

@@ -21,7 +21,8 @@ class _CountingExecutor(Executor):
         self.calls = []
 
     def submit(self, fn, /, *args, **kwargs):
-        self.calls.append(args[1].shape[0])
+        # uncertainty.submit_tasks sends groups of tasks (blob, x, params, options)
+        self.calls.append(sum(task[1].shape[0] for task in args[2]))
         f = Future()
         f.set_result(fn(*args, **kwargs))
         return f
