@@ -34,11 +34,6 @@ _BRACKET = ("lo", "hi", "count_hi", "flutter_lo", "flutter_hi", "divergence_lo",
             "divergence_hi")
 
 
-#: The columns of :data:`_BRACKET` of a bracket's lower and upper end: its Mach number, flutter
-#: and divergence margin.
-_BELOW, _ABOVE = np.array([0, 3, 5]), np.array([1, 4, 6])
-
-
 #: The offsets of a cell's two ends in a sequence of points.
 _PAIR = np.array([0, 1])
 

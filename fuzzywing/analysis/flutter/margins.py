@@ -51,11 +51,11 @@ def _evaluate_points(system: AeroelasticSystem, idx: np.ndarray, pts: np.ndarray
                                           system.n_modes)
         bad = (count < 0).nonzero()[0]
         if bad.size:  # the singular case of Routh's array: the same from the eigenvalues
-            lam = np.linalg.eigvals(_matrices(system._state_poly, idx[bad], pts[bad]))  # type: ignore[attr-defined]
+            lam = np.linalg.eigvals(_matrices(system, system._state_poly, idx[bad], pts[bad]))  # type: ignore[attr-defined]
             count[bad] = (lam.real >= 0).sum(axis=1)
             delta[bad] = _orlando_margins(lam)[0]
         return count, delta, p0
-    a = _matrices(system._state_poly, idx, pts)  # type: ignore[attr-defined]
+    a = _matrices(system, system._state_poly, idx, pts)  # type: ignore[attr-defined]
     lam = np.linalg.eigvals(a)
     count = (lam.real >= 0).sum(axis=1)
     # the product of the damping ratios of the oscillatory roots: like Delta_{N-1} it is zero
@@ -63,27 +63,23 @@ def _evaluate_points(system: AeroelasticSystem, idx: np.ndarray, pts: np.ndarray
     # there, without the Hurwitz determinant's range of magnitudes
     upper = lam.imag > 0
     zeta = np.where(upper, -lam.real / np.where(upper, np.abs(lam), 1.0), 1.0)
-    div = np.linalg.det(_matrices(system._stiff_poly, idx, pts))
+    div = np.linalg.det(_matrices(system, system._stiff_poly, idx, pts))
     return count, zeta.prod(axis=1), div
 
 
-def _matrices(poly: np.ndarray, idx: np.ndarray, pts: np.ndarray) -> np.ndarray:
+def _matrices(system: AeroelasticSystem, poly: np.ndarray, idx: np.ndarray, pts: np.ndarray
+              ) -> np.ndarray:
     """The matrices (K, N, N) of the polynomial ``poly`` (T, B, N, N) at ``(idx, pts)``.
 
-    Horner's rule with elementwise products, in the order of the compiled kernel's.
+    :meth:`AeroelasticSystem._scaled` of the samples ``idx`` (Horner's rule, in the order of
+    the compiled kernel's products).
     """
-    sub = poly[:, idx]
-    m = pts[:, None, None]
-    out = sub[-1].copy()
-    for j in range(sub.shape[0] - 2, -1, -1):
-        out *= m
-        out += sub[j]
-    return out
+    return system._scaled(poly[:, idx], pts)
 
 
 def _state_one(system: AeroelasticSystem, mach: float) -> np.ndarray:
     """The scaled state matrix (2n, 2n) of a one-system batch at ``mach``."""
-    return _matrices(system._state_poly, np.zeros(1, int), np.array([mach], float))[0]  # type: ignore[attr-defined]
+    return _matrices(system, system._state_poly, np.zeros(1, int), np.array([mach], float))[0]  # type: ignore[attr-defined]
 
 
 def _margin_one(system: AeroelasticSystem, kind: int, method: str) -> Callable[[float], float]:
