@@ -1,5 +1,7 @@
-"""The flutter search: count, guard, locate (:func:`find_flutter`; the last stage in
-:mod:`~fuzzywing.analysis.flutter.locate`)."""
+"""The flutter search: count, guard, locate (:func:`find_flutter`).
+
+The last stage, locating a bracketed crossing, is in :mod:`~fuzzywing.analysis.flutter.locate`.
+"""
 
 from __future__ import annotations
 
