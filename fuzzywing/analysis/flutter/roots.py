@@ -61,6 +61,17 @@ def _illinois_update(pick: Callable[[Any, Any, Any], Any], lo: Any, hi: Any, flo
             pick(pos & (side == 1), 0.5 * fh, fh), pick(pos, 1, -1))
 
 
+def _on_end(fhi: Any, ftol: Any) -> Any:
+    """Whether the bracket's upper end is the root: its value meets the residual test.
+
+    A crossing on a grid point leaves the margin zero (or within rounding of it) at that
+    end. The secant's point is then the end itself, not inside the bracket, so the midpoint
+    would be taken at every step: the end is the answer, without an evaluation. Arrays or
+    floats.
+    """
+    return abs(fhi) <= ftol
+
+
 def _converged(lo: Any, hi: Any, step: Any, xa: Any, fx: Any, ftol: Any, xtol: float) -> Any:
     """Whether the bracket or the last step is below ``xtol * x``, or ``|fx|`` below ``ftol``."""
     return (hi - lo <= xtol * hi) | (step <= xtol * xa) | (abs(fx) <= ftol)
@@ -78,10 +89,12 @@ def _illinois(func: Callable[[np.ndarray, np.ndarray], np.ndarray], lo: np.ndarr
     lo, hi, flo, fhi = lo.copy(), hi.copy(), flo.copy(), fhi.copy()
     ftol = _ftol(flo, fhi, xtol)
     side = np.zeros(lo.shape, int)
-    x = 0.5 * (lo + hi)
-    active = np.arange(lo.size)
+    x = np.full(lo.shape, np.nan)  # no point yet: the first step is not a small step
+    on_end = _on_end(fhi, ftol)
+    x[on_end] = hi[on_end]
+    active = np.flatnonzero(~on_end)
     nfev = 0
-    for _ in range(maxiter):
+    for _ in range(maxiter if active.size else 0):
         a = active
         with np.errstate(divide="ignore", invalid="ignore"):
             xa = _trial(np.where, np.isfinite, lo[a], hi[a], flo[a], fhi[a])
@@ -103,8 +116,10 @@ def _illinois_one(func: Callable[[float], float], lo: float, hi: float, flo: flo
     """:func:`_illinois` of one bracket on Python floats (the same trial, update and test)."""
     lo, hi, flo, fhi = float(lo), float(hi), float(flo), float(fhi)
     ftol = float(_ftol(flo, fhi, xtol))
+    if _on_end(fhi, ftol):  # as in _illinois: the upper end is the root
+        return hi, 0
     side = 0
-    x = 0.5 * (lo + hi)
+    x = math.nan  # no point yet: the first step is not a small step
     nfev = 0
     for _ in range(maxiter):
         xa = _trial(_pick, math.isfinite, lo, hi, flo, fhi)
