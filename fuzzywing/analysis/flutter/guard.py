@@ -34,10 +34,6 @@ _BRACKET = ("lo", "hi", "count_hi", "flutter_lo", "flutter_hi", "divergence_lo",
             "divergence_hi")
 
 
-#: The offsets of a cell's two ends in a sequence of points.
-_PAIR = np.array([0, 1])
-
-
 @lru_cache(maxsize=16)
 def _fractions(points: int) -> np.ndarray:
     """The interior points ``1/(points + 1), ..., points/(points + 1)`` of a unit cell."""
@@ -80,7 +76,14 @@ def _cubic_maps(points: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _dip_rows(values: np.ndarray, first: np.ndarray, inner: np.ndarray, last: np.ndarray,
               fraction: float, out: np.ndarray) -> None:
-    """:func:`_dip_flags` of sequences (R, S), S >= 4, written into ``out`` (R, S - 1)."""
+    """Cells (R, S - 1) of sample sequences (R, S), S >= 4, where the guard asks to refine.
+
+    ``values`` are a positive margin at equally spaced points. A cell is flagged (in ``out``)
+    where the cubic through the four nearest samples dips inside it below ``fraction`` of the
+    smaller end value (or to zero), or is not finite there; the weights ``first``, ``inner``
+    and ``last`` (4, points) of :func:`_cubic_maps` give the cubic's values at the cell's
+    interior points (the first and the last cell take the window at their end).
+    """
     rows, s = values.shape
     points = inner.shape[1]
     for r in range(rows):
@@ -106,25 +109,6 @@ def _dip_rows(values: np.ndarray, first: np.ndarray, inner: np.ndarray, last: np
             end = a if a < b else b
             ends_nan = np.isnan(a) or np.isnan(b)
             out[r, k] = nan or np.isinf(low) or (not ends_nan and low < fraction * end)
-
-
-def _dip_flags(values: np.ndarray) -> np.ndarray:
-    """Cells (..., S-1) of sample sequences (..., S) where the hump guard asks for refinement.
-
-    ``values`` are a positive margin at equally spaced points. A cell is flagged where the
-    cubic through the four nearest samples dips inside it below :data:`DIP_FRACTION` of the
-    smaller end value (or to zero), or is not finite there. Sequences of fewer than four
-    points are interpolated linearly, which cannot dip.
-    """
-    s = values.shape[-1]
-    lead = values.shape[:-1]
-    out = np.zeros(lead + (s - 1,), bool)
-    if s < 4:
-        return out
-    first, inner, last = _cubic_maps(7)  # the cubic looked at on seven interior points
-    _dip_rows(np.ascontiguousarray(values.reshape(-1, s)), first, inner, last, DIP_FRACTION,
-              out.reshape(-1, s - 1))
-    return out
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")

@@ -8,9 +8,10 @@ from __future__ import annotations
 import math
 from functools import lru_cache
 
+import numba
 import numpy as np
 
-from fuzzywing.analysis.flutter.guard import _PAIR, _dip_flags, _guard
+from fuzzywing.analysis.flutter.guard import DIP_FRACTION, _cubic_maps, _dip_rows, _guard
 from fuzzywing.analysis.flutter.locate import _halve, _locate, _single_crossing
 from fuzzywing.analysis.flutter.margins import _evaluate, _margin_one, _state_one
 from fuzzywing.analysis.flutter.modes import (
@@ -275,35 +276,101 @@ def _brackets(system: AeroelasticSystem, grid: np.ndarray, count: np.ndarray,
         Batched evaluations of the guard.
 
     """
-    b, g = system.batch, grid.size
-    flut, div = margins
-    unstable0 = count[0] > 0
-    has = (stop < g) & ~unstable0
-    k1 = np.minimum(stop, g - 1)
-    k0 = np.maximum(k1 - 1, 0)
-    cols = np.arange(b)
-    brk = np.stack([grid[k0], grid[k1], count[k1, cols], flut[k0, cols], flut[k1, cols],
-                    div[k0, cols], div[k1, cols]], axis=1)
-    # the stable stretch of each sample (the grid up to the last stop): cells with both ends
-    # stable that the cubic test flags
-    reach = int(min(g, stop.max() + 2))
-    flags = np.zeros((b, g - 1), bool)
-    flags[:, :reach - 1] = _dip_flags(margins[:, :reach].transpose(0, 2, 1)).any(axis=0)
-    flags &= np.arange(g - 1)[None, :] < (stop - 1)[:, None]
-    flags[unstable0] = False
-    first_cell = np.flatnonzero(has)  # and the cell of the first unstable grid point
-    flags[first_cell, stop[first_cell] - 1] = True
-    kk, cc = np.nonzero(flags)
+    first_w, inner_w, last_w = _cubic_maps(7)  # the dip test's cubic, as in the guard
+    brk, has, unstable0, kk, cc, ends = _scan_brackets(grid, count, margins, stop, first_w,
+                                                       inner_w, last_w, DIP_FRACTION)
     if kk.size == 0:
         return brk, has, unstable0, 0
-    ends = margins[:, cc[:, None] + _PAIR, kk[:, None]]  # (2, K, 2): both margins, both ends
     s, found, nfev = _guard(system, kk, grid[cc], grid[cc + 1], ends[0], ends[1], method, 1)
-    for i in np.unique(s):  # the bracket of each sample's earliest unstable point
-        rows = found[s == i]
-        row = rows[np.argmin(rows[:, 1])]
-        if not has[i] or row[1] < brk[i, 1]:
-            brk[i], has[i] = row, True
+    _take_earliest(s, found, brk, has)
     return brk, has, unstable0, nfev
+
+
+# error_model='numpy' on the kernels: inf and NaN as in numpy, no exception
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _scan_brackets(grid: np.ndarray, count: np.ndarray, margins: np.ndarray, stop: np.ndarray,
+                   first_w: np.ndarray, inner_w: np.ndarray, last_w: np.ndarray,
+                   fraction: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                                             np.ndarray, np.ndarray]:
+    """The scan's brackets and the cells the hump guard refines (:func:`_brackets`).
+
+    Returns the bracket rows (B, 7), ``has`` and ``unstable0`` (B,), and the cells to refine:
+    their samples and lower grid indices (K,) in the order of :func:`numpy.nonzero` over
+    (sample, cell), and both margins at both their ends (2, K, 2).
+    """
+    g, b = count.shape
+    brk = np.empty((b, 7))
+    has = np.empty(b, np.bool_)
+    unstable0 = np.empty(b, np.bool_)
+    top = 0
+    for i in range(b):
+        unstable0[i] = count[0, i] > 0
+        has[i] = stop[i] < g and not unstable0[i]
+        k1 = min(stop[i], g - 1)
+        k0 = max(k1 - 1, 0)
+        brk[i, 0], brk[i, 1], brk[i, 2] = grid[k0], grid[k1], count[k1, i]
+        brk[i, 3], brk[i, 4] = margins[0, k0, i], margins[0, k1, i]
+        brk[i, 5], brk[i, 6] = margins[1, k0, i], margins[1, k1, i]
+        top = max(top, stop[i])
+    reach = min(g, top + 2)
+    # the stable stretch of each sample: its flutter margins in rows 0..B-1, its divergence
+    # margins in rows B..2B-1, the grid up to the last stop
+    vals = np.empty((2 * b, reach))
+    for m in range(2):
+        for i in range(b):
+            for k in range(reach):
+                vals[m * b + i, k] = margins[m, k, i]
+    dip = np.zeros((2 * b, reach - 1), np.bool_)
+    if reach >= 4:
+        _dip_rows(vals, first_w, inner_w, last_w, fraction, dip)
+    flags = np.zeros((b, reach - 1), np.bool_)
+    n = 0
+    for i in range(b):
+        if unstable0[i]:
+            continue
+        for c in range(min(reach - 1, stop[i] - 1)):  # both ends stable, flagged
+            if dip[i, c] or dip[b + i, c]:
+                flags[i, c] = True
+        if has[i]:  # and the cell of the first unstable grid point
+            flags[i, stop[i] - 1] = True
+        for c in range(reach - 1):
+            if flags[i, c]:
+                n += 1
+    kk = np.empty(n, np.int64)
+    cc = np.empty(n, np.int64)
+    ends = np.empty((2, n, 2))
+    j = 0
+    for i in range(b):
+        for c in range(reach - 1):
+            if flags[i, c]:
+                kk[j], cc[j] = i, c
+                for m in range(2):
+                    ends[m, j, 0], ends[m, j, 1] = margins[m, c, i], margins[m, c + 1, i]
+                j += 1
+    return brk, has, unstable0, kk, cc, ends
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _take_earliest(samples: np.ndarray, found: np.ndarray, brk: np.ndarray,
+                   has: np.ndarray) -> None:
+    """Keep, for each sample, the guard's bracket of its earliest unstable point.
+
+    ``found`` (K, 7) are the guard's brackets of ``samples`` (K,); a sample's bracket ``brk``
+    (B, 7) is replaced by the one of smallest upper end (the first of equals) where it has
+    none or that one ends earlier.
+    """
+    best = np.full(brk.shape[0], -1, np.int64)
+    for j in range(samples.size):
+        i = samples[j]
+        if best[i] < 0 or found[j, 1] < found[best[i], 1]:
+            best[i] = j
+    for i in range(brk.shape[0]):
+        j = best[i]
+        if j >= 0 and (not has[i] or found[j, 1] < brk[i, 1]):
+            brk[i, :] = found[j, :]
+            has[i] = True
 
 
 def _find_one(system: AeroelasticSystem, grid: np.ndarray, method: str, xtol: float,
