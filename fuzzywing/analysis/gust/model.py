@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+import numba
 import numpy as np
 
 from fuzzywing.analysis._dynamics import batch_param, batch_size, modal_data
@@ -136,22 +137,39 @@ def _leading_edge_delay(x: np.ndarray, y: np.ndarray, speed: np.ndarray) -> np.n
         Flight speed [m/s].
 
     """
-    out = np.zeros_like(x)
-    # the strips are a property of the geometry, which most samples of a batch share: the
-    # (P, P) search runs once per distinct point layout
-    lead: dict[bytes, np.ndarray] = {}
-    for s in range(x.shape[0]):
-        key = x[s].tobytes() + y[s].tobytes()
-        dist = lead.get(key)
-        if dist is None:
-            ys = y[s]
-            ptp = float(np.ptp(ys))
-            tol = 0.5 * ptp / max(np.sqrt(ys.size), 1.0) if ptp > 0 else np.inf
-            near = np.abs(ys[:, None] - ys[None, :]) <= tol
-            xle = np.where(near, x[s][None, :], np.inf).min(axis=1)
-            dist = lead[key] = xle - xle.min()
-        out[s] = dist / speed[s]
+    out = np.empty(np.shape(x))
+    _strip_delays(np.ascontiguousarray(x, float), np.ascontiguousarray(y, float),
+                  np.ascontiguousarray(speed, float), out)
     return out
+
+
+# error_model='numpy': a zero speed gives inf or NaN, as the array division would
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _strip_delays(x: np.ndarray, y: np.ndarray, speed: np.ndarray, out: np.ndarray) -> None:
+    """:func:`_leading_edge_delay` written into ``out`` (B, P): the (P, P) search per sample.
+
+    Compiled: every sample of a batch of designs has its own layout, and the search is a
+    double loop over the points.
+    """
+    b, p = x.shape
+    xle = np.empty(p)
+    for s in range(b):
+        lo, hi = np.inf, -np.inf
+        for i in range(p):
+            lo = min(lo, y[s, i])
+            hi = max(hi, y[s, i])
+        ptp = hi - lo
+        tol = 0.5 * ptp / max(np.sqrt(p), 1.0) if ptp > 0 else np.inf
+        first = np.inf
+        for i in range(p):
+            lead = np.inf
+            for j in range(p):
+                if abs(y[s, i] - y[s, j]) <= tol and x[s, j] < lead:
+                    lead = x[s, j]
+            xle[i] = lead
+            first = min(first, lead)
+        for i in range(p):
+            out[s, i] = (xle[i] - first) / speed[s]
 
 
 def gust_model(
