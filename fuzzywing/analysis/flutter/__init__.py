@@ -28,13 +28,13 @@ modes; :func:`track_modes` follows the branches across ``M`` by eigenvector corr
 :mod:`fuzzywing.analysis.flutter_table` turns them into the V-g/V-f table.
 :func:`flutter_mach_by_scan` is an independent check (a dense eigenvalue scan).
 
-A batch of one system (one design, the optimizers' case) takes the same steps with the
-batch's evaluations, tests and updates (the scan, the hump guard, the single-crossing test,
-the halving step and the Illinois update are shared); the bookkeeping between them runs on the
-sample's Python floats, the root finder's Hurwitz margin comes from the eigenvalues by
-Orlando's formula (one LAPACK call per step instead of the ``2n`` matrix products of the
-characteristic polynomial), and its last eigenvalue decomposition, made at the located Mach
-number, gives the flutter frequency and mode.
+Every evaluation, for a batch or for one system, goes through one compiled kernel
+(:mod:`~fuzzywing.analysis.flutter.hurwitz`: Horner's rule, Faddeev-LeVerrier and Routh's
+array at each (sample, Mach) point), so a system alone and in a batch takes the same values.
+A batch of one (one design, the optimizers' case) takes the same steps with the batch's
+evaluations, brackets, tests and updates (the scan, the hump guard, the single-crossing test,
+the halving step and the Illinois update are shared); the halving and the root finder run on
+the sample's Python floats, calling the kernel one point at a time.
 """
 from fuzzywing.analysis.flutter.analysis import (
     flutter_analysis,
