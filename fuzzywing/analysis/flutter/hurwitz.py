@@ -101,6 +101,32 @@ def _routh(c: np.ndarray, rows: np.ndarray) -> tuple[int, float]:
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
+def _horner(poly: np.ndarray, s: int, x: float, a: np.ndarray) -> None:
+    """The matrix ``a`` (N, N) of sample ``s`` at ``x``: ``((A_T x + A_{T-1}) x + ...) x + A_0``.
+
+    The products of the numpy evaluation (:meth:`AeroelasticSystem._scaled`), in the same
+    order.
+    """
+    terms, _, n, _ = poly.shape
+    for i in range(n):
+        for j in range(n):
+            acc = poly[terms - 1, s, i, j]
+            for t in range(terms - 2, -1, -1):
+                acc = acc * x + poly[t, s, i, j]
+            a[i, j] = acc
+
+
+def state_at(poly: np.ndarray, sample: int, mach: float) -> np.ndarray:
+    """The matrix (N, N) of ``poly`` (T, B, N, N) of sample ``sample`` at ``mach``.
+
+    The kernel's own evaluation of the state matrix at one point.
+    """
+    out = np.empty(poly.shape[2:])
+    _horner(poly, int(sample), float(mach), out)
+    return out
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _hurwitz_points(poly: np.ndarray, samples: np.ndarray, mach: np.ndarray, half: int,
                     count: np.ndarray, delta: np.ndarray, p0: np.ndarray) -> None:
     """:func:`hurwitz_points` written into the outputs ``count``, ``delta``, ``p0`` (K,)."""
@@ -111,15 +137,7 @@ def _hurwitz_points(poly: np.ndarray, samples: np.ndarray, mach: np.ndarray, hal
     c = np.empty(n + 1)
     rows = np.empty((n + 1, (n + 2) // 2))
     for k in range(samples.size):
-        s, x = samples[k], mach[k]
-        # Horner's rule, ((A_T x + A_{T-1}) x + ...) x + A_0: the products of the batched
-        # numpy evaluation, in the same order
-        for i in range(n):
-            for j in range(n):
-                acc = poly[terms - 1, s, i, j]
-                for t in range(terms - 2, -1, -1):
-                    acc = acc * x + poly[t, s, i, j]
-                a[i, j] = acc
+        _horner(poly, samples[k], mach[k], a)
         _faddeev(a, m, am, c, half)
         count[k], delta[k] = _routh(c, rows)
         p0[k] = c[n]

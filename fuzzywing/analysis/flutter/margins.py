@@ -6,7 +6,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from fuzzywing.analysis.flutter.hurwitz import _hurwitz_points, hurwitz_points
+from fuzzywing.analysis.flutter.hurwitz import _hurwitz_points, hurwitz_points, state_at
 from fuzzywing.analysis.flutter.polynomial import _orlando_margins
 from fuzzywing.analysis.flutter.result import FLUTTER
 from fuzzywing.analysis.flutter.system import AeroelasticSystem
@@ -79,7 +79,7 @@ def _matrices(system: AeroelasticSystem, poly: np.ndarray, idx: np.ndarray, pts:
 
 def _state_one(system: AeroelasticSystem, mach: float) -> np.ndarray:
     """The scaled state matrix (2n, 2n) of a one-system batch at ``mach``."""
-    return _matrices(system, system._state_poly, np.zeros(1, int), np.array([mach], float))[0]  # type: ignore[attr-defined]
+    return state_at(system._state_poly, 0, mach)  # type: ignore[attr-defined]
 
 
 def _margin_one(system: AeroelasticSystem, kind: int, method: str) -> Callable[[float], float]:
