@@ -28,6 +28,10 @@ REFINE_LEVELS = 3
 DIP_FRACTION = 0.5
 
 
+#: Interior points of a cell at which the dip test evaluates the cubic.
+_DIP_POINTS = 7
+
+
 #: The columns of a bracket's row: its ends, the count at the upper end and both margins at
 #: both ends.
 _BRACKET = ("lo", "hi", "count_hi", "flutter_lo", "flutter_hi", "divergence_lo",
@@ -195,7 +199,7 @@ def _guard(system: AeroelasticSystem, sample: np.ndarray, xlo: np.ndarray, xhi: 
     r = REFINE_POINTS
     pts = xlo[:, None] + (xhi - xlo)[:, None] * _fractions(r)  # (P, r)
     c, f, d = _evaluate_points(system, np.repeat(sample, r), pts.ravel(), method)
-    first_w, inner_w, last_w = _cubic_maps(7)  # the cubic looked at on seven interior points
+    first_w, inner_w, last_w = _cubic_maps(_DIP_POINTS)
     cells, table, sub, ends = _refine_level(
         np.ascontiguousarray(xlo, float), np.ascontiguousarray(xhi, float),
         np.ascontiguousarray(f_ends, float), np.ascontiguousarray(d_ends, float), pts,

@@ -11,7 +11,13 @@ from functools import lru_cache
 import numba
 import numpy as np
 
-from fuzzywing.analysis.flutter.guard import DIP_FRACTION, _cubic_maps, _dip_rows, _guard
+from fuzzywing.analysis.flutter.guard import (
+    _DIP_POINTS,
+    DIP_FRACTION,
+    _cubic_maps,
+    _dip_rows,
+    _guard,
+)
 from fuzzywing.analysis.flutter.locate import _halve, _locate, _single_crossing
 from fuzzywing.analysis.flutter.margins import _evaluate, _margin_one, _state_one
 from fuzzywing.analysis.flutter.modes import (
@@ -276,7 +282,7 @@ def _brackets(system: AeroelasticSystem, grid: np.ndarray, count: np.ndarray,
         Batched evaluations of the guard.
 
     """
-    first_w, inner_w, last_w = _cubic_maps(7)  # the dip test's cubic, as in the guard
+    first_w, inner_w, last_w = _cubic_maps(_DIP_POINTS)  # the dip test's cubic, as the guard's
     brk, has, unstable0, kk, cc, ends = _scan_brackets(grid, count, margins, stop, first_w,
                                                        inner_w, last_w, DIP_FRACTION)
     if kk.size == 0:
