@@ -56,6 +56,19 @@ TARGETS: dict[str, tuple[str, list[str], list[str]]] = {
                 ["tests/fuzzywing/analysis/test_flutter.py",
                  "tests/fuzzywing/analysis/test_flutter_search.py", "tests/pins/"]),
     "study": ("fuzzywing", ["fuzzywing/study/*.py"], ["tests/fuzzywing/study/"]),
+    "trim": ("fuzzywing", ["fuzzywing/analysis/trim.py", "fuzzywing/analysis/modal.py"],
+             [*_analysis_tests("trim", "tip_deflection", "modal_analysis", "mode_identification"),
+              "tests/fuzzywing/test_kernel.py", "tests/pins/"]),
+    "analysis_shared": ("fuzzywing", ["fuzzywing/analysis/registry.py",
+                                      "fuzzywing/analysis/_numerics.py",
+                                      "fuzzywing/analysis/flutter_table/*.py"],
+                        [*_analysis_tests("flutter_table", "modal_analysis", "gust_hold",
+                                          "taxiing", "landing_outputs", "one_design_path"),
+                         "tests/fuzzywing/test_kernel.py"]),
+    # the FE files the whole-structure run did not reach: their mutants run the FE tests only
+    "fem": ("fuzzywing", ["fuzzywing/structure/fem/geometry.py", "fuzzywing/structure/fem/wing.py",
+                          "fuzzywing/structure/fem/mesh.py"],
+            ["tests/fuzzywing/structure/fem/"]),
 }
 
 #: The progress line mutmut prints: done/total, then killed, no tests, timeout, suspicious,
