@@ -20,6 +20,7 @@ initial design gives the first torsion frequency within 0.5 % (cavity) of Table 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -73,10 +74,11 @@ class SectionProperties:
 
 def _bredt(chord: np.ndarray, thickness: np.ndarray, area: np.ndarray
            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    perimeter = 2.0 * np.sqrt(chord**2 + thickness**2)
+    sqrt = math.sqrt if isinstance(chord, float) else np.sqrt  # one section's floats, or arrays
+    perimeter = 2.0 * sqrt(chord * chord + thickness * thickness)
     wall = area / perimeter
     enclosed = 0.5 * chord * thickness
-    return 4.0 * enclosed**2 * wall / perimeter, wall, enclosed
+    return 4.0 * (enclosed * enclosed) * wall / perimeter, wall, enclosed
 
 
 def thin_wall(chord: np.ndarray, thickness: np.ndarray, solidity: np.ndarray
@@ -84,13 +86,15 @@ def thin_wall(chord: np.ndarray, thickness: np.ndarray, solidity: np.ndarray
     """Thin-walled diamond of chord ``chord`` [m], thickness ``thickness`` [m], solidity [-]."""
     area = 0.5 * solidity * chord * thickness
     j, wall, enclosed = _bredt(chord, thickness, area)
-    return SectionProperties(area, area * thickness**2 / 12.0, area * chord**2 / 12.0, j, wall,
+    return SectionProperties(area, area * (thickness * thickness) / 12.0,
+                             area * (chord * chord) / 12.0, j, wall,
                              enclosed, 0.5 * thickness)
 
 
 def cavity(chord: np.ndarray, thickness: np.ndarray, solidity: np.ndarray) -> SectionProperties:
     """Diamond with a similar diamond cavity (scale ``k = sqrt(1 - s)``); SI in and out."""
-    k4 = (1.0 - solidity) ** 2  # k^4 with k^2 = 1 - s
+    k2 = 1.0 - solidity
+    k4 = k2 * k2  # k^4 with k^2 = 1 - s
     area = 0.5 * solidity * chord * thickness
     j, wall, enclosed = _bredt(chord, thickness, area)
     return SectionProperties(area, (1.0 - k4) * chord * thickness**3 / 48.0,
@@ -110,5 +114,12 @@ def section_properties(model: str, chord: np.ndarray, thickness: np.ndarray,
     """Properties of section model ``model`` (a key of :data:`SECTIONS`)."""
     if model not in SECTIONS:
         raise UnknownNameError("section model", model, list(SECTIONS))
-    return SECTIONS[model](np.asarray(chord, float), np.asarray(thickness, float),
-                           np.asarray(solidity, float))
+    c, t, s = (np.asarray(v, float) for v in (chord, thickness, solidity))
+    if c.shape == t.shape == s.shape == (1,):
+        # one section (the optimizers' case): the formulas on Python floats, whose operations
+        # round as numpy's do (squares written as products: numpy's ``x**2`` is ``x * x``, but
+        # Python's is the C library's pow; ``x**3`` is that pow in both),
+        # without the cost of some twenty array operations on one element
+        one = SECTIONS[model](c.item(), t.item(), s.item())
+        return SectionProperties(*(np.array([v]) for v in vars(one).values()))
+    return SECTIONS[model](c, t, s)

@@ -108,6 +108,21 @@ def _null_vector(a: np.ndarray, omega: np.ndarray) -> np.ndarray:
         return np.linalg.svd(z)[2][:, -1, :].conj()
 
 
+def _null_vector_one(a: np.ndarray, omega: float) -> np.ndarray:
+    """:func:`_null_vector` of one scaled state matrix ``a`` (2n, 2n), shape (1, n).
+
+    The same matrix ``Z`` and the same LAPACK solve on one system's arrays, without the
+    batch axis's indexing (the optimizers' case).
+    """
+    n = a.shape[0] // 2
+    z = -a[n:, :n] - (1j * omega) * a[n:, n:]
+    z.reshape(n * n)[::n + 1] -= omega * omega  # the diagonal (z is a new array)
+    _, _, q, info = scipy.linalg.lapack.zgesv(z, _generic_rhs_complex(n))
+    if info == 0:
+        return q.T
+    return _null_vector(a[None], np.array([omega]))  # exactly singular: the batch's fallback
+
+
 def track_modes(system: AeroelasticSystem, mach: np.ndarray) -> np.ndarray:
     """Eigenvalues along a Mach sweep, ordered by branch, shape (G, B, n) complex [1/s].
 

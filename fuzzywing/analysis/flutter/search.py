@@ -24,6 +24,7 @@ from fuzzywing.analysis.flutter.modes import (
     _critical_root,
     _eigenvalues_one,
     _null_vector,
+    _null_vector_one,
     _rightmost,
 )
 from fuzzywing.analysis.flutter.polynomial import HURWITZ_MAX_MODES
@@ -431,8 +432,8 @@ def _result_one(system: AeroelasticSystem, mach: float, kind: int, status: int, 
     if abs(lc.imag) <= 1e-6:
         kind = DIVERGENCE
     w = 0.0 if kind == DIVERGENCE else abs(lc.imag)
-    amp = np.abs(_null_vector(a[None], np.array([w])))
-    amp /= np.maximum.reduce(amp, axis=1, keepdims=True)
+    amp = np.abs(_null_vector_one(a, w))
+    amp /= amp.max()  # (1, n): the row's largest, as _finish's max along the row
     modes = (-amp).argsort(axis=1)[:, :2] if n > 1 else np.zeros((1, 2), int)
     modes.sort(axis=1)  # the two largest participations, ascending (as _finish's np.sort)
     return FlutterResult(np.array([mach]), np.array([w * float(system.omega[0, 0])]),

@@ -132,3 +132,24 @@ def test_section_properties_dispatches_and_names_the_unknown_model():
         section_properties("solid", CHORD, THICK, SOLID)
     assert str(info.value) == "unknown section model 'solid'; available: cavity, thin_wall"
     assert info.value.kind == "section model" and info.value.name == "solid"
+
+
+def test_one_section_takes_the_batch_values_bit_for_bit():
+    """One section (computed on Python floats) equals the same section inside a batch.
+
+    The one-section route must round every operation as numpy does on arrays; a square
+    written ``x**2`` on a Python float goes through the C library's pow and differs from
+    numpy's ``x * x`` in the last bit for about one input in a thousand, which this catches
+    on 20,000 random sections of each model. The values themselves are checked against the
+    closed forms above.
+    """
+    rng = np.random.default_rng(5)
+    n = 20_000
+    c, t, s = rng.uniform(0.5, 5.0, n), rng.uniform(0.02, 1.0, n), rng.uniform(0.01, 0.99, n)
+    for name in SECTIONS:
+        batch = section_properties(name, c, t, s)
+        ones = [section_properties(name, c[b:b + 1], t[b:b + 1], s[b:b + 1]) for b in range(n)]
+        for field, value in vars(batch).items():
+            assert all(o.__dict__[field].shape == (1,) for o in ones), field
+            np.testing.assert_array_equal(np.concatenate([o.__dict__[field] for o in ones]),
+                                          value, err_msg=f"{name}.{field}")
