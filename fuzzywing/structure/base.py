@@ -275,11 +275,11 @@ class StructuralModel(abc.ABC):
 def solve_with_det_sign(kmat: np.ndarray, rhs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Solve ``kmat u = rhs`` ((B, n, n), (B, n, k)); return ``u`` and the signs of the dets (B,).
 
-    One sample: one LU factorization (LAPACK ``getrf``, ``getrs``) gives both; the sign of
-    ``det`` is that of the product of ``U``'s diagonal, flipped by each row interchange.
-    Measured at ``n = 60``: 50 us against 105 us for ``numpy.linalg.slogdet`` and ``solve``,
-    which factorize twice and check their input. More samples: numpy's stacked routines,
-    whose loop over the samples runs in C.
+    One sample: one LU factorization (LAPACK ``gesv``: ``getrf`` then ``getrs``, in one call)
+    gives both; the sign of ``det`` is that of the product of ``U``'s diagonal, flipped by
+    each row interchange. Measured at ``n = 60``: 50 us against 105 us for
+    ``numpy.linalg.slogdet`` and ``solve``, which factorize twice and check their input. More
+    samples: numpy's stacked routines, whose loop over the samples runs in C.
 
     Raises
     ------
@@ -290,10 +290,9 @@ def solve_with_det_sign(kmat: np.ndarray, rhs: np.ndarray) -> tuple[np.ndarray, 
     if kmat.shape[0] != 1:
         sign, _ = np.linalg.slogdet(kmat)
         return np.linalg.solve(kmat, rhs), sign
-    lu, piv, info = scipy.linalg.lapack.dgetrf(kmat[0])
+    lu, piv, u, info = scipy.linalg.lapack.dgesv(kmat[0], rhs[0])
     if info > 0:
         raise np.linalg.LinAlgError("Singular matrix")
     swaps = np.count_nonzero(piv != np.arange(piv.size))
     sign = np.multiply.reduce(np.sign(lu.diagonal())) * (-1.0 if swaps % 2 else 1.0)
-    u, _ = scipy.linalg.lapack.dgetrs(lu, piv, rhs[0])
     return u[None], np.array([sign])
