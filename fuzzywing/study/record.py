@@ -339,7 +339,8 @@ class EvaluationRecord:
 
 def _append(path: Path, data: bytes) -> None:
     """Append ``data`` with one ``write`` (repeated only if the OS writes part of it)."""
-    fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+    # 0o666 less the umask (the OS applies it): the mode open() gives a new file
+    fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o666)
     try:
         view = memoryview(data)
         while view:

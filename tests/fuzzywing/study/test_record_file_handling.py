@@ -49,8 +49,9 @@ def test_appending_to_a_file_that_is_not_a_record_is_refused(example1, tmp_path,
     assert path.read_bytes() == content  # left as it was
 
 
-def test_a_new_record_has_the_mode_of_a_file_made_by_open(example1, tmp_path):
-    old = os.umask(0o022)
+@pytest.mark.parametrize("umask", [0o022, 0o002, 0o077])
+def test_a_new_record_has_the_mode_of_a_file_made_by_open(example1, tmp_path, umask):
+    old = os.umask(umask)
     try:
         plain = tmp_path / "plain.csv"
         with open(plain, "w") as fh:
@@ -60,7 +61,7 @@ def test_a_new_record_has_the_mode_of_a_file_made_by_open(example1, tmp_path):
     finally:
         os.umask(old)
     mode = stat.S_IMODE((tmp_path / "r.csv").stat().st_mode)
-    assert mode == stat.S_IMODE(plain.stat().st_mode) == 0o644
+    assert mode == stat.S_IMODE(plain.stat().st_mode) == 0o666 & ~umask
     assert not mode & (stat.S_IXUSR | stat.S_IXGRP | stat.S_IXOTH)
 
 
