@@ -23,6 +23,48 @@ __all__: list[str] = []
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
+def _product_rows(a: np.ndarray, m: np.ndarray, am: np.ndarray, half: int) -> None:
+    """Rows ``half, ..., N-1`` of ``am = a m`` ((N, N) each).
+
+    Row ``i`` as a sum of rows of ``m`` (contiguous inner loop); each entry sums its products
+    in the order ``q = 0, 1, ...``, as an inner product would.
+    """
+    n = a.shape[0]
+    for i in range(half, n):
+        for j in range(n):
+            am[i, j] = 0.0
+        for q in range(n):
+            aiq = a[i, q]
+            for j in range(n):
+                am[i, j] += aiq * m[q, j]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _product_rows8(a: np.ndarray, m: np.ndarray, am: np.ndarray, half: int) -> None:
+    """:func:`_product_rows` of 8 x 8 matrices (four modes, as both examples retain).
+
+    The eight entries of a row are held in registers while their products are summed, in the
+    same order, so the numbers are :func:`_product_rows`'s to the bit; the loop of length 8
+    known to the compiler runs in two thirds of the instructions of the general one (about
+    8,000 instead of 12,000 per characteristic polynomial, counted with callgrind).
+    """
+    for i in range(half, 8):
+        r0 = r1 = r2 = r3 = r4 = r5 = r6 = r7 = 0.0
+        for q in range(8):
+            aiq = a[i, q]
+            r0 += aiq * m[q, 0]
+            r1 += aiq * m[q, 1]
+            r2 += aiq * m[q, 2]
+            r3 += aiq * m[q, 3]
+            r4 += aiq * m[q, 4]
+            r5 += aiq * m[q, 5]
+            r6 += aiq * m[q, 6]
+            r7 += aiq * m[q, 7]
+        am[i, 0], am[i, 1], am[i, 2], am[i, 3] = r0, r1, r2, r3
+        am[i, 4], am[i, 5], am[i, 6], am[i, 7] = r4, r5, r6, r7
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _faddeev(a: np.ndarray, m: np.ndarray, am: np.ndarray, c: np.ndarray, half: int) -> None:
     """Coefficients ``c`` (N+1,) of ``det(sI - a)``, leading 1, by Faddeev-LeVerrier.
 
@@ -46,15 +88,10 @@ def _faddeev(a: np.ndarray, m: np.ndarray, am: np.ndarray, c: np.ndarray, half: 
         for i in range(half):
             for j in range(n):
                 am[i, j] = m[half + i, j]
-        for i in range(half, n):
-            # row i of A M as a sum of rows of M (contiguous inner loop); each entry sums its
-            # products in the order q = 0, 1, ..., as an inner product would
-            for j in range(n):
-                am[i, j] = 0.0
-            for q in range(n):
-                aiq = a[i, q]
-                for j in range(n):
-                    am[i, j] += aiq * m[q, j]
+        if n == 8:
+            _product_rows8(a, m, am, half)
+        else:
+            _product_rows(a, m, am, half)
         tr = 0.0
         for i in range(n):
             tr += am[i, i]

@@ -340,6 +340,34 @@ def test_hurwitz_kernel_closed_form_and_horner():
     np.testing.assert_array_equal(half[0], (eig.real >= 0).sum(axis=1))
 
 
+def test_the_eight_by_eight_products_are_the_general_ones_to_the_bit():
+    # four modes (8 x 8 state matrices) take a product loop of fixed length; it must give the
+    # numbers of the general loop exactly, for first-order forms (half = 4) and for general
+    # matrices (half = 0), over magnitudes from 1e-3 to 1e3; and the characteristic
+    # polynomial it serves must still be the eigenvalues' (numpy.poly, an independent route)
+    from fuzzywing.analysis.flutter.hurwitz import _product_rows, _product_rows8, charpoly
+
+    rng = np.random.default_rng(21)
+    for half in (0, 4):
+        for _ in range(200):
+            a = rng.normal(size=(8, 8)) * 10.0 ** rng.uniform(-3, 3)
+            if half:
+                a[:4] = 0.0
+                a[:4, 4:] = np.eye(4)
+            m = rng.normal(size=(8, 8))
+            general, fixed = np.full((8, 8), np.nan), np.full((8, 8), np.nan)
+            _product_rows(a, m, general, half)
+            _product_rows8(a, m, fixed, half)
+            np.testing.assert_array_equal(fixed[half:], general[half:])
+            assert np.isnan(fixed[:half]).all()  # the copied rows are left to the caller
+        a = rng.normal(size=(50, 8, 8))
+        if half:
+            a[:, :4] = 0.0
+            a[:, :4, 4:] = np.eye(4)
+        ref = np.array([np.poly(row).real for row in np.linalg.eigvals(a)])
+        np.testing.assert_allclose(charpoly(a, half), ref, rtol=1e-9, atol=1e-9)
+
+
 def test_batched_search_equals_single(beam_system):
     # the large-batch code paths (Routh start, blocked grid, Illinois on subsets) agree with
     # one-at-a-time searches
