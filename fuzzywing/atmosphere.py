@@ -7,6 +7,7 @@ when the problem does not state it.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -55,8 +56,12 @@ def _positive(params: Mapping[str, np.ndarray], key: str) -> np.ndarray:
 def _positive_all(params: Mapping[str, np.ndarray], keys: list[str]) -> list[np.ndarray]:
     """:func:`_positive` of every key, with one test of them all when they pass."""
     values = [np.asarray(params[k], float) for k in keys]
-    flat = np.concatenate([v.ravel() for v in values])
-    if not np.all(np.isfinite(flat) & (flat > 0)):
+    if all(v.shape == (1,) for v in values):  # one sample: its floats tested directly
+        ok = all(math.isfinite(x) and x > 0 for x in (v.item() for v in values))
+    else:
+        flat = np.concatenate([v.ravel() for v in values])
+        ok = bool(np.all(np.isfinite(flat) & (flat > 0)))
+    if not ok:
         for k in keys:
             _positive(params, k)  # raises for the first bad key, naming it
     return values
@@ -76,6 +81,8 @@ def air_data(params: Mapping[str, np.ndarray], section: str = "flight") -> AirDa
     rho, mach = values[0], values[-1]
     gamma = values[1] if has_gamma else np.full_like(rho, 1.4)
     a = values[-2] if has_a else np.sqrt(gamma * values[-2] / rho)
-    b = np.broadcast_shapes(rho.shape, a.shape, gamma.shape, mach.shape)
+    fields = (rho, a, gamma, mach)
+    b = rho.shape if a.shape == gamma.shape == mach.shape == rho.shape else \
+        np.broadcast_shapes(*(v.shape for v in fields))
     return AirData(*((v if v.shape == b else np.broadcast_to(v, b)).astype(float)
-                     for v in (rho, a, gamma, mach)))
+                     for v in fields))
