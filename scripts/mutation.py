@@ -64,7 +64,8 @@ TARGETS: dict[str, tuple[str, list[str], list[str]]] = {
                                       "fuzzywing/analysis/_numerics.py",
                                       "fuzzywing/analysis/flutter_table/*.py"],
                         [*_analysis_tests("flutter_table", "modal_analysis", "gust_hold",
-                                          "taxiing", "landing_outputs", "one_design_path"),
+                                          "taxiing", "landing_outputs", "one_design_path",
+                                          "analysis_shared_mutants"),
                          "tests/fuzzywing/test_kernel.py"]),
     # the FE files the whole-structure run did not reach: their mutants run the FE tests only
     "fem": ("fuzzywing", ["fuzzywing/structure/fem/geometry.py", "fuzzywing/structure/fem/wing.py",
