@@ -335,7 +335,7 @@ def half_airplane_mass(model: StructuralModel, params: Mapping[str, Any],
     problem's ``masses.gross_weight`` when stated, otherwise two half wings plus the additional
     masses under the ``additional_masses`` reading.
     """
-    from fuzzywing.analysis.trim import gross_weight
+    from fuzzywing.analysis.weights import gross_weight
     from fuzzywing.units import G0
 
     return np.asarray(gross_weight(model, params, options), dtype=float) / (2.0 * G0)

@@ -31,6 +31,7 @@ import fuzzywing as fw
 from fuzzywing.analysis import trim as tr
 from fuzzywing.analysis.modal import ModeSelection, modal_analysis, select_mode
 from fuzzywing.analysis.registry import AnalysisContext
+from fuzzywing.analysis.weights import _SampleFloats
 from fuzzywing.atmosphere import air_data
 from fuzzywing.exceptions import DomainError, UnknownNameError
 from fuzzywing.structure import build_model
@@ -398,7 +399,7 @@ def test_readings_take_array_likes_and_default_to_slugs():
 def test_the_one_sample_view_is_the_parameters_as_floats():
     """The one-sample mapping has the parameters' keys, length and values, as Python floats."""
     params = {"flight.pullup": np.array([2.0]), "masses.fuel": np.array([3.5])}
-    view = tr._SampleFloats(params)
+    view = _SampleFloats(params)
     assert list(view) == list(params) and len(view) == 2
     assert "masses.fuel" in view and "masses.engines" not in view
     assert view["flight.pullup"] == 2.0 and type(view["masses.fuel"]) is float
