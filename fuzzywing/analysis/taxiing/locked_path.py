@@ -32,7 +32,8 @@ from fuzzywing.analysis._dynamics import StressRecovery, stress_history
 from fuzzywing.analysis.taxiing.bounds import CHUNK, scan
 from fuzzywing.analysis.taxiing.locked import LockedSteps, outputs, step_rows
 from fuzzywing.analysis.taxiing.peaks import Candidates, mode_stress, seminorm_bound
-from fuzzywing.analysis.taxiing.system import CHECK_TOL, TaxiSystem, flat_after, runway_at
+from fuzzywing.analysis.taxiing.road import flat_after, runway_at
+from fuzzywing.analysis.taxiing.system import CHECK_TOL, TaxiSystem
 
 __all__ = ["LockedRun", "locked_run"]
 

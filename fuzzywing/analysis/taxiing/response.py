@@ -19,13 +19,13 @@ import numpy as np
 from fuzzywing.analysis._dynamics import StressRecovery, stress_history
 from fuzzywing.analysis.taxiing.locked_path import LockedRun, locked_run
 from fuzzywing.analysis.taxiing.peaks import Candidates, mode_stress, seminorm_bound
+from fuzzywing.analysis.taxiing.road import runway_at
 from fuzzywing.analysis.taxiing.stepwise import StepwiseRun, stepwise_run
 from fuzzywing.analysis.taxiing.system import (
     MIN_WAVELENGTH_STEPS,
     GearData,
     TaxiSystem,
     assemble,
-    runway_at,
 )
 from fuzzywing.exceptions import DomainError
 from fuzzywing.units import G0

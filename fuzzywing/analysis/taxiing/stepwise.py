@@ -76,6 +76,7 @@ from collections.abc import Callable
 import numpy as np
 
 from fuzzywing.analysis.taxiing.guard import EnergyWatch, refusal
+from fuzzywing.analysis.taxiing.road import runway_at
 from fuzzywing.analysis.taxiing.stepwise_loops import (
     PGS_SWEEPS,
     PGS_TOL,
@@ -87,7 +88,6 @@ from fuzzywing.analysis.taxiing.stepwise_loops import (
 from fuzzywing.analysis.taxiing.system import (
     TaxiSystem,
     free_strut_matrices,
-    runway_at,
     trapezoid,
 )
 from fuzzywing.exceptions import DomainError

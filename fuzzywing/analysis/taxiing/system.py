@@ -16,7 +16,6 @@ rounded up to whole steps.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -36,9 +35,7 @@ __all__ = [
     "TaxiSystem",
     "assemble",
     "default_taxi_duration",
-    "flat_after",
     "free_strut_matrices",
-    "runway_at",
     "slowest_free_frequency",
     "slowest_locked_frequency",
     "trapezoid",
@@ -300,48 +297,6 @@ def trapezoid(m: np.ndarray, cmat: np.ndarray, k: np.ndarray, inp: np.ndarray, h
     bu[..., n:, :] = minv @ inp
     e = np.linalg.inv(np.eye(2 * n) - 0.5 * h * a)
     return e @ (np.eye(2 * n) + 0.5 * h * a), e @ (0.5 * h * bu), e
-
-
-def runway_at(profile: Callable[[np.ndarray], np.ndarray], v: np.ndarray, dist: np.ndarray,
-              t: np.ndarray) -> np.ndarray:
-    """Runway elevation under the main and nose gear (b, 2, L) [m] at times ``t`` (L,) [s].
-
-    The nose gear is at ``v t`` on the profile, the main gear ``dist`` behind it. When every
-    sample has the same speed and gear distance (the usual case: they are rarely uncertain) the
-    profile is evaluated once and broadcast (a read-only view, stride 0; the same numbers).
-
-    Raises
-    ------
-    DomainError
-        If the profile returns elevations that are not finite or not of the shape of ``x``.
-
-    """
-    if v.size > 1 and np.all(v == v[0]) and np.all(dist == dist[0]):
-        one = runway_at(profile, v[:1], dist[:1], t)
-        return np.broadcast_to(one, (v.size,) + one.shape[1:])
-    x_nose = v[:, None] * t[None, :]
-    rr = np.stack([np.asarray(profile(x_nose - dist[:, None]), dtype=float),
-                   np.asarray(profile(x_nose), dtype=float)], axis=1)
-    if rr.shape != (x_nose.shape[0], 2, t.size) or not np.all(np.isfinite(rr)):
-        raise DomainError("the runway profile must return finite elevations of the shape of x",
-                          quantity="runway profile")
-    return rr
-
-
-def flat_after(profile: Callable[[np.ndarray], np.ndarray], v: np.ndarray, dist: np.ndarray
-               ) -> np.ndarray:
-    """Time (B,) [s] after which both gears of each sample are on the flat (inf if unknown).
-
-    A profile with a ``length`` is flat (zero) beyond it (:mod:`fuzzywing.analysis.runway`);
-    that is checked at two points before it is relied on.
-    """
-    length = getattr(profile, "length", None)
-    if length is None or not np.isfinite(length):
-        return np.full(v.shape, np.inf)
-    beyond = np.asarray(profile(np.array([length * (1 + 1e-9) + 1e-9, 2.0 * length + 1.0])))
-    if beyond.shape != (2,) or np.any(beyond != 0.0):
-        return np.full(v.shape, np.inf)
-    return (dist + length) / v
 
 
 def _shared_scalar(name: str, value: float | np.ndarray) -> float:

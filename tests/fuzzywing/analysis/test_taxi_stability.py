@@ -378,8 +378,9 @@ def _air_drop():
     No damping, no friction and no runway work: the energy stays its start's, but for the
     contact switches' errors, which the guard's balance measures (its ``worst``).
     """
+    from fuzzywing.analysis.taxiing.road import runway_at
     from fuzzywing.analysis.taxiing.stepwise import stepwise_run
-    from fuzzywing.analysis.taxiing.system import assemble, runway_at
+    from fuzzywing.analysis.taxiing.system import assemble
 
     def gear(mass, share, fs):
         return GearData(mass, SOFTER * share, fs, 0.0, gas_length=0.1, exponent=1.3)
