@@ -19,6 +19,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from test_fem_geometry_checks import _replace as _with_values
 
 from fuzzywing.exceptions import DomainError, ProblemFileError
 from fuzzywing.structure.fem import FEWing, Layout, Planform, layout_from_problem
@@ -55,15 +56,6 @@ def test_planform_stores_float_arrays_of_any_input_sequence():
     np.testing.assert_allclose(pf.chord(np.array([0.0, 5.0, 10.0])), [8.0, 6.0, 3.0],
                                rtol=1e-15)
     assert pf.area == pytest.approx(57.5, rel=1e-15)
-
-
-def _with_values(problem, **values):
-    """``problem`` with the SI values of some ``geometry`` parameters replaced."""
-    params = dict(problem.params)
-    for key, value in values.items():
-        params[f"geometry.{key}"] = dataclasses.replace(params[f"geometry.{key}"],
-                                                        value=np.asarray(value, float))
-    return dataclasses.replace(problem, params=params)
 
 
 def test_layout_from_problem_carries_the_engine_point_and_section(example2):
