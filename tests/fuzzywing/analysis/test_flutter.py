@@ -586,3 +586,24 @@ def test_single_system_outcomes(beam_system):
     assert "already unstable" in cases[6].message(0)
     assert cases[8].kind[0] == DIVERGENCE and cases[8].frequency[0] == 0.0
     np.testing.assert_allclose(cases[7].mach, cases[0].mach, rtol=1e-8)  # coarse grid, same root
+
+
+def test_the_flutter_mode_of_an_exactly_singular_system_and_of_a_generic_one():
+    # two uncoupled modes (k = 4 and 9, damping 0 and 0.3): at w = 2 the first mode's row of
+    # Z = K - w^2 I + i w D is exactly zero, so LAPACK's solve fails and the null vector comes
+    # from the SVD: the first mode alone. At a frequency near it the inverse iteration's
+    # solution is dominated by that mode, as the closed form 1 / (k_i - w^2 + i w d_i) says.
+    from fuzzywing.analysis.flutter.modes import _null_vector, _null_vector_one
+
+    a = np.zeros((4, 4))
+    a[:2, 2:] = np.eye(2)
+    a[2:, :2] = -np.diag([4.0, 9.0])
+    a[2:, 2:] = -np.diag([0.0, 0.3])
+    for q in (_null_vector_one(a, 2.0), _null_vector(a[None], np.array([2.0]))):
+        assert q.shape == (1, 2)
+        np.testing.assert_allclose(np.abs(q[0]), [1.0, 0.0], atol=1e-15)
+    w = 2.0 + 1e-6
+    rhs = np.linspace(1.0, 2.0, 2)  # the generic right-hand side of the inverse iteration
+    want = rhs / (np.array([4.0, 9.0]) - w * w + 1j * w * np.array([0.0, 0.3]))
+    for q in (_null_vector_one(a, w), _null_vector(a[None], np.array([w]))):
+        np.testing.assert_allclose(q[0], want, rtol=1e-12)
