@@ -79,6 +79,9 @@ class Mesh:
     post_web_length : numpy.ndarray
         Length of web strip each post stands for [m]: the post also carries the web's own
         vertical direct stiffness, area = web thickness x this length.
+    rib_rows, spar_cols : numpy.ndarray
+        Indices into ``eta`` of the grid rows on a rib, and into ``xi`` of the grid columns
+        on a spar: the lines along which the webs run.
     T : scipy.sparse.csr_matrix
         (n_full, n_dof) constraint matrix: full DOF vector = ``T @ q``.
     dof_kind, dof_node : numpy.ndarray
