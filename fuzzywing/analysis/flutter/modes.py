@@ -96,23 +96,18 @@ def _null_vector(a: np.ndarray, omega: np.ndarray) -> np.ndarray:
     side returns the null vector, magnified.
     """
     b, n = a.shape[0], a.shape[1] // 2
+    if b == 1:
+        return _null_vector_one(a[0], float(omega[0]))
     z = -a[:, n:, :n] - 1j * omega[:, None, None] * a[:, n:, n:]
     z.reshape(b, n * n)[:, ::n + 1] -= (omega**2)[:, None]  # the diagonal (z is a new array)
-    if b == 1:  # one system: LAPACK's zgesv directly, as numpy.linalg.solve calls it
-        _, _, q, info = scipy.linalg.lapack.zgesv(z[0], _generic_rhs_complex(n))
-        if info == 0:
-            return q.T
-    try:
-        return np.linalg.solve(z, _generic_rhs(n))[:, :, 0]
-    except np.linalg.LinAlgError:  # exactly singular: the smallest right singular vector
-        return np.linalg.svd(z)[2][:, -1, :].conj()
+    return _solve_generic(z)
 
 
 def _null_vector_one(a: np.ndarray, omega: float) -> np.ndarray:
     """:func:`_null_vector` of one scaled state matrix ``a`` (2n, 2n), shape (1, n).
 
-    The same matrix ``Z`` and the same LAPACK solve on one system's arrays, without the
-    batch axis's indexing (the optimizers' case).
+    The same matrix ``Z`` (the same operations on one system's arrays, without the batch
+    axis's indexing) and LAPACK's zgesv directly, as numpy.linalg.solve calls it.
     """
     n = a.shape[0] // 2
     z = -a[n:, :n] - (1j * omega) * a[n:, n:]
@@ -120,7 +115,18 @@ def _null_vector_one(a: np.ndarray, omega: float) -> np.ndarray:
     _, _, q, info = scipy.linalg.lapack.zgesv(z, _generic_rhs_complex(n))
     if info == 0:
         return q.T
-    return _null_vector(a[None], np.array([omega]))  # exactly singular: the batch's fallback
+    return _solve_generic(z[None])
+
+
+def _solve_generic(z: np.ndarray) -> np.ndarray:
+    """``Z q = r`` for the generic right-hand side ``r``, ``z`` (B, n, n); shape (B, n).
+
+    Where a matrix is exactly singular, its smallest right singular vector instead.
+    """
+    try:
+        return np.linalg.solve(z, _generic_rhs(z.shape[1]))[:, :, 0]
+    except np.linalg.LinAlgError:  # exactly singular: the smallest right singular vector
+        return np.linalg.svd(z)[2][:, -1, :].conj()
 
 
 def track_modes(system: AeroelasticSystem, mach: np.ndarray) -> np.ndarray:
